@@ -1,0 +1,30 @@
+# The two commands of the README, and the environment they share.
+#   make reproduce   set up .venv/ and run the full reproduction pipeline
+#   make test        set up .venv/ and run the test suite
+PYTHON ?= python3.11
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+CORES  ?= 2
+
+.PHONY: reproduce test benchmark lint clean
+
+$(STAMP): envs/requirements.txt
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/requirements.txt
+	touch $(STAMP)
+
+reproduce: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+benchmark: $(STAMP)
+	$(BIN)/python benchmarks/reference_step.py
+
+lint: $(STAMP)
+	$(BIN)/ruff check analysis tests benchmarks
+
+clean:
+	rm -rf results .snakemake

@@ -1,0 +1,1 @@
+"""Granular containers: scenes, chain model, reference integrator, LAMMPS engine, analysis."""

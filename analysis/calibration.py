@@ -1,0 +1,35 @@
+"""Calibration of the solitary striker's drop height (the paper does not give it)."""
+
+import math
+from dataclasses import replace
+
+from analysis import model as chain_model
+from analysis import observables, reference
+from analysis.scene import EARTH_GRAVITY, Scene
+
+
+def wall_peak_at(scene: Scene, drop_height: float) -> float:
+    g = scene.gravity or EARTH_GRAVITY
+    striker = replace(scene.striker, drop_height=drop_height,
+                      velocity=math.sqrt(2.0 * g * drop_height))
+    model = chain_model.build(replace(scene, striker=striker))
+    traj = reference.simulate(model)
+    return observables.wall_peak(observables.signals(model, traj))[0]
+
+
+def calibrate_drop_height(scene: Scene, target_peak: float, rel_tol: float = 1e-4):
+    """Bisect the drop height (m) whose reference wall peak is target_peak (N).
+
+    The wall peak grows monotonically with the impact speed (a solitary wave's amplitude
+    goes as v^(6/5), Nesterenko 2001 eq. 1.2.40), so bisection on log h converges."""
+    lo, hi = 1e-6, 1.0
+    if not wall_peak_at(scene, lo) < target_peak < wall_peak_at(scene, hi):
+        raise ValueError(f"target {target_peak} N is outside the peaks of heights {lo}..{hi} m")
+    while hi / lo > 1.0 + rel_tol:
+        mid = math.sqrt(lo * hi)
+        if wall_peak_at(scene, mid) < target_peak:
+            lo = mid
+        else:
+            hi = mid
+    height = math.sqrt(lo * hi)
+    return height, wall_peak_at(scene, height)

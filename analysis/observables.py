@@ -1,0 +1,98 @@
+"""Observables: one definition for both engines, from a Trajectory to the signals table.
+
+- wall force: the force on the wall (N);
+- a sensor's force: the mean of the two contact forces on its bead (N), as a piezo sensor
+  embedded in a bead measures (Daraio et al., PRE 72, 016603 (2005));
+- energies (J): kinetic, elastic (2/5) F delta of every contact, the work potential of the
+  body-force effects, their total (conserved by the undamped chain), and the energy held
+  in each section.
+
+The energy a section holds is what the wave brought to it: the kinetic energy of its beads
+plus, for its inner contacts and half of its two boundary contacts, the elastic energy in
+excess of the static state, U(delta) - U(delta0) - F0 (delta - delta0). Without
+precompression (F0 = 0) this is exactly (2/5) F delta; with it, the term F0 (delta - delta0)
+removes the static load's work, which the body-force potential balances in the total, so
+the section energies of a column at rest are exactly zero and they are never negative.
+"""
+
+import numpy as np
+import pandas as pd
+
+from analysis import hertz
+from analysis.model import ChainModel
+from analysis.trajectory import Trajectory
+
+
+def contact_overlap(model: ChainModel, traj: Trajectory) -> np.ndarray:
+    """delta of every contact (m, negative = gap) from the full-precision positions."""
+    z, r = traj.position_m, model.radius
+    return r[:-1] + r[1:] - (z[:, :-1] - z[:, 1:])
+
+
+def _excess_elastic(force, static_force, overlap, k):
+    """U(delta) - U(delta0) - F0 (delta - delta0), with U from the measured force."""
+    delta0 = hertz.overlap(static_force, k)
+    return (hertz.elastic_energy(force, k) - hertz.elastic_energy(static_force, k)
+            - static_force * (overlap - delta0))
+
+
+def sensor_force(model: ChainModel, traj: Trajectory, bead: int) -> np.ndarray:
+    """Mean of the contact forces above and below bead ``bead`` (the wall for the bottom bead)."""
+    below = traj.wall_force_N if bead == model.n_beads else traj.contact_force_N[:, bead]
+    return 0.5 * (traj.contact_force_N[:, bead - 1] + below)
+
+
+def energies(model: ChainModel, traj: Trajectory) -> dict[str, np.ndarray]:
+    """Energy series (J), keyed by signal column name."""
+    kinetic_body = 0.5 * model.mass * traj.velocity_m_s**2
+    k = model.contact_stiffness
+    elastic = hertz.elastic_energy(traj.contact_force_N, k).sum(axis=1)
+    excess = _excess_elastic(traj.contact_force_N, model.static_contact_force,
+                             contact_overlap(model, traj), k)
+    wall = model.wall
+    wall_excess = np.zeros_like(traj.time_s)
+    if wall is not None:
+        elastic = elastic + hertz.elastic_energy(traj.wall_force_N, wall.stiffness)
+        wall_overlap = model.radius[-1] - traj.position_m[:, -1]
+        wall_excess = _excess_elastic(traj.wall_force_N, model.static_wall_force, wall_overlap,
+                                      wall.stiffness)
+    body_force = model.body_force()
+    potential = np.zeros_like(traj.time_s)
+    if body_force is not None:
+        potential = -((traj.position_m - model.position) * body_force).sum(axis=1)
+    kinetic = kinetic_body.sum(axis=1)
+    out = {"energy_kinetic_J": kinetic, "energy_elastic_J": elastic,
+           "energy_potential_J": potential, "energy_total_J": kinetic + elastic + potential}
+    # Contact c joins body c and c+1: bead b has contact b-1 above and b (or the wall) below.
+    below = np.column_stack([excess[:, 1:], wall_excess])
+    for span in model.sections:
+        beads = slice(span.first_bead, span.last_bead + 1)
+        inner = excess[:, span.first_bead:span.last_bead].sum(axis=1)
+        boundary = 0.5 * (excess[:, span.first_bead - 1] + below[:, span.last_bead - 1])
+        out[f"energy_{span.label}_J"] = kinetic_body[:, beads].sum(axis=1) + inner + boundary
+    return out
+
+
+def signals(model: ChainModel, traj: Trajectory) -> pd.DataFrame:
+    """The wide signals table: time_s, wall_N, <sensor>_N, energy_*_J (totals, static load in)."""
+    columns = {"time_s": traj.time_s, "wall_N": traj.wall_force_N}
+    for name, bead in model.scene.sensors.items():
+        columns[f"{name}_N"] = sensor_force(model, traj, bead)
+    columns.update(energies(model, traj))
+    return pd.DataFrame(columns)
+
+
+def wall_peak(table: pd.DataFrame) -> tuple[float, float]:
+    """Largest rise of the wall force above its value at t = 0 (N), and when (s)."""
+    rise = table["wall_N"].to_numpy() - table["wall_N"].iloc[0]
+    i = int(np.argmax(rise))
+    return float(rise[i]), float(table["time_s"].iloc[i])
+
+
+def summary(model: ChainModel, traj: Trajectory, table: pd.DataFrame) -> dict:
+    peak, when = wall_peak(table)
+    return {"scene": model.scene.name, "engine": traj.engine, "wall_peak_N": peak,
+            "wall_peak_time_s": when, "timestep_s": traj.timestep_s, "steps": traj.steps,
+            "wall_clock_s": traj.wall_clock_s, "striker_energy_J": model.striker_energy(),
+            "striker_velocity_m_s": float(-model.velocity[0]),
+            "samples": int(traj.time_s.size)}

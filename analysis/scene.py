@@ -1,0 +1,168 @@
+"""Scenes: one vertical chain struck from above, read from inputs/scenes/<name>.yaml.
+
+``load`` validates the file against the closed schema inputs/schemas/scene.schema.json,
+then checks what a schema cannot (materials exist, bead numbers are in the chain, the
+output interval is a whole number of timesteps), and returns a frozen ``Scene``.
+Lengths in m, masses in kg, forces in N, times in s; bead 1 is the top bead.
+"""
+
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from analysis.errors import InputError
+from analysis.inputs import load_validated
+from analysis.materials import DEFAULT_MATERIALS, Material, load_materials
+
+# Used to turn a drop height into an impact speed when the scene itself has no gravity:
+# the experiment's striker fell on Earth even if a scene switches gravity off in the chain.
+EARTH_GRAVITY = 9.81  # m/s^2
+
+
+@dataclass(frozen=True)
+class Section:
+    material: Material
+    count: int
+    mass: float  # kg per bead
+
+
+@dataclass(frozen=True)
+class Striker:
+    material: Material
+    mass: float               # kg
+    velocity: float           # m/s, downward, at first contact
+    tip_radius: float | None  # m; None for a flat-ended rod
+    drop_height: float | None  # m, as given (None when the velocity was given)
+
+
+@dataclass(frozen=True)
+class AddedForce:
+    beads: tuple[int, ...]  # bead numbers, 1 = top
+    force: float            # N, downward, on each listed bead
+
+
+@dataclass(frozen=True)
+class Run:
+    duration: float         # s
+    timestep: float         # s
+    output_interval: float  # s
+
+    @property
+    def steps(self) -> int:
+        return round(self.duration / self.timestep)
+
+    @property
+    def steps_per_output(self) -> int:
+        return round(self.output_interval / self.timestep)
+
+
+@dataclass(frozen=True)
+class Scene:
+    name: str
+    description: str
+    path: str
+    bead_diameter: float
+    chain: tuple[Section, ...]
+    striker: Striker
+    wall: Material | None
+    gravity: float | None
+    added_force: AddedForce | None
+    sensors: dict[str, int]
+    run: Run
+
+    @property
+    def bead_count(self) -> int:
+        return sum(section.count for section in self.chain)
+
+    def with_run(self, timestep: float | None = None, duration: float | None = None) -> "Scene":
+        """The same scene with another timestep or duration (output interval unchanged)."""
+        run = Run(duration=duration or self.run.duration, timestep=timestep or self.run.timestep,
+                  output_interval=self.run.output_interval)
+        _check_run(run, self.path, "--timestep", "--duration")
+        return replace(self, run=run)
+
+
+def _is_whole(ratio: float) -> bool:
+    return abs(ratio - round(ratio)) <= 1e-9 * max(1.0, abs(ratio)) and round(ratio) >= 1
+
+
+def _check_run(run: Run, path, interval_key: str, duration_key: str) -> None:
+    if not _is_whole(run.output_interval / run.timestep):
+        raise InputError(path, interval_key,
+                         f"output interval {run.output_interval:g} s is not a whole number of "
+                         f"timesteps of {run.timestep:g} s",
+                         "choose a timestep that divides the output interval")
+    if not _is_whole(run.duration / run.output_interval):
+        raise InputError(path, duration_key,
+                         f"duration {run.duration:g} s is not a whole number of output "
+                         f"intervals of {run.output_interval:g} s",
+                         "make the duration a multiple of the output interval")
+
+
+def _material(materials: dict[str, Material], name: str, path, key: str) -> Material:
+    try:
+        return materials[name]
+    except KeyError:
+        raise InputError(path, key, f"unknown material '{name}'",
+                         f"use one of {', '.join(sorted(materials))} or add it to "
+                         "inputs/materials.yaml") from None
+
+
+def load(path, materials_path=DEFAULT_MATERIALS) -> Scene:
+    """Read, validate and freeze a scene file."""
+    path = Path(path)
+    data = load_validated(path, "scene.schema.json")
+    materials = load_materials(materials_path)
+    diameter = data["bead_diameter"]
+    volume = math.pi * diameter**3 / 6.0
+
+    chain = tuple(
+        Section(material=(m := _material(materials, s["material"], path, f"chain[{i}].material")),
+                count=s["count"], mass=s.get("mass", m.density * volume))
+        for i, s in enumerate(data["chain"])
+    )
+    bead_count = sum(s.count for s in chain)
+
+    striker_data = data["striker"]
+    has_height, has_velocity = "drop_height" in striker_data, "velocity" in striker_data
+    if has_height == has_velocity:
+        raise InputError(path, "striker", "give exactly one of drop_height and velocity",
+                         "keep drop_height (m) or velocity (m/s), not both or neither")
+    gravity = data.get("gravity")
+    if has_height:
+        velocity = math.sqrt(2.0 * (gravity or EARTH_GRAVITY) * striker_data["drop_height"])
+    else:
+        velocity = striker_data["velocity"]
+    striker = Striker(material=_material(materials, striker_data["material"], path,
+                                         "striker.material"),
+                      mass=striker_data["mass"], velocity=velocity,
+                      tip_radius=striker_data.get("tip_radius"),
+                      drop_height=striker_data.get("drop_height"))
+
+    wall = None
+    if "wall" in data:
+        wall = _material(materials, data["wall"]["material"], path, "wall.material")
+
+    added = None
+    if "added_force" in data:
+        beads = tuple(data["added_force"]["beads"])
+        for j, bead in enumerate(beads):
+            if bead > bead_count:
+                raise InputError(path, f"added_force.beads[{j}]",
+                                 f"bead {bead} is not in the chain of {bead_count} beads",
+                                 f"use bead numbers 1..{bead_count} (1 = top)")
+        added = AddedForce(beads=beads, force=data["added_force"]["force"])
+
+    sensors = dict(data["sensors"])
+    for name, bead in sensors.items():
+        if bead > bead_count:
+            raise InputError(path, f"sensors.{name}",
+                             f"bead {bead} is not in the chain of {bead_count} beads",
+                             f"use a bead number 1..{bead_count} (1 = top)")
+
+    run = Run(**data["run"])
+    _check_run(run, path, "run.output_interval", "run.duration")
+
+    return Scene(name=data["name"], description=data.get("description", ""), path=str(path),
+                 bead_diameter=diameter, chain=chain, striker=striker, wall=wall,
+                 gravity=gravity, added_force=added, sensors=sensors, run=run)

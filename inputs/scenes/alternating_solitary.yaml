@@ -1,0 +1,49 @@
+name: alternating_solitary
+description: >-
+  One-by-one alternating steel/PTFE chain of 32 beads (16 + 16, steel on top, PTFE on the wall).
+  Struck by the 0.47 g Al2O3 rod (solitary-wave loading).
+bead_diameter: 4.76e-3
+chain:                    # top to bottom
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+  - {material: steel316, count: 1, mass: 0.45e-3}
+  - {material: ptfe, count: 1, mass: 0.123e-3}
+# The paper does not give the drop height of the 0.47 g striker. It was calibrated once so
+# that the uniform steel chain's largest wall force rise is the paper's numerical 20 N:
+#   python -m analysis calibrate inputs/scenes/uniform_steel_solitary.yaml --target-wall-peak 20
+# (prints drop_height: 0.00399412). Every scene, shock ones included, uses this height.
+striker: {material: al2o3, mass: 0.47e-3, drop_height: 0.003994}   # flat-ended rod
+wall: {material: steel316}
+gravity: 9.81
+# Sensors: bead 3 (steel) near the top; bead 16 (PTFE) at mid-chain; bead 29 (steel),
+# four beads above the wall.
+sensors: {top: 3, middle: 16, bottom: 29}
+run: {duration: 2.0e-3, timestep: 1.0e-8, output_interval: 5.0e-7}

@@ -1,0 +1,20 @@
+name: single_container_solitary_no_gravity
+description: >-
+  Single granular container with gravity switched off in the chain (same impact speed), to test the paper's remark that gravity has a weak effect.
+  Struck by the 0.47 g Al2O3 rod (solitary-wave loading).
+bead_diameter: 4.76e-3
+chain:                    # top to bottom
+  - {material: steel316, count: 11, mass: 0.45e-3}
+  - {material: ptfe, count: 10, mass: 0.123e-3}
+  - {material: steel316, count: 11, mass: 0.45e-3}
+# The paper does not give the drop height of the 0.47 g striker. It was calibrated once so
+# that the uniform steel chain's largest wall force rise is the paper's numerical 20 N:
+#   python -m analysis calibrate inputs/scenes/uniform_steel_solitary.yaml --target-wall-peak 20
+# (prints drop_height: 0.00399412). Every scene, shock ones included, uses this height.
+striker: {material: al2o3, mass: 0.47e-3, drop_height: 0.003994}   # flat-ended rod
+wall: {material: steel316}
+# Sensors: bead 4 in the top steel, where the solitary wave has formed (it spans ~5 beads);
+# bead 16 in the middle of the PTFE section (beads 12-21), where the pulse is trapped;
+# bead 29, four beads above the wall, in the bottom steel.
+sensors: {top: 4, soft: 16, bottom: 29}
+run: {duration: 2.0e-3, timestep: 1.0e-8, output_interval: 5.0e-7}

@@ -1,0 +1,18 @@
+name: uniform_steel_shock
+description: >-
+  Uniform chain of 32 steel beads on a steel wall, the paper's reference (~20 N at the wall numerically).
+  Struck by the 63 g Al2O3 rod (shock loading).
+bead_diameter: 4.76e-3
+chain:                    # top to bottom
+  - {material: steel316, count: 32, mass: 0.45e-3}
+# The paper does not give the drop height of the 0.47 g striker. It was calibrated once so
+# that the uniform steel chain's largest wall force rise is the paper's numerical 20 N:
+#   python -m analysis calibrate inputs/scenes/uniform_steel_solitary.yaml --target-wall-peak 20
+# (prints drop_height: 0.00399412). Every scene, shock ones included, uses this height.
+striker: {material: al2o3, mass: 63.0e-3, drop_height: 0.003994}   # flat-ended rod
+wall: {material: steel316}
+gravity: 9.81
+# Sensors: bead 4 in the top steel, where the solitary wave has formed (it spans ~5 beads);
+# bead 16 at mid-chain; bead 29, four beads above the wall, as in the experiments.
+sensors: {top: 4, middle: 16, bottom: 29}
+run: {duration: 5.0e-3, timestep: 1.0e-8, output_interval: 5.0e-7}
