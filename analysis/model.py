@@ -151,30 +151,32 @@ def _static_loads(scene: Scene, force: np.ndarray | None, wall: Wall | None):
     """Compressive force of each contact, and of the wall, with the column at rest on the wall.
 
     Each contact carries everything pressing on it from above (the weights and added forces
-    of the beads above it), so every bead starts with zero net force. The striker's contact
-    carries nothing: it starts just touching. Without a wall nothing supports the column and
-    every contact starts unloaded (beads just touching)."""
-    n_beads = len(force) - 1 if force is not None else scene.bead_count
-    static = np.zeros(n_beads)
+    of the bodies above it), so every body starts with zero net force. A moving striker is
+    not part of the column (it starts just touching, its contact unloaded); a striker at
+    rest (velocity 0) rests on the column and its weight is carried. Without a wall nothing
+    supports the column and every contact starts unloaded (bodies just touching)."""
+    static = np.zeros(scene.bead_count)
     if wall is None or force is None:
         return static, 0.0
-    load = -np.cumsum(force[1:])  # load[b-1]: what presses on the contact below bead b
+    top = 0 if scene.striker.velocity == 0.0 else 1  # first body the column carries
+    load = -np.cumsum(force[top:])  # load[j]: what presses on the contact below body top + j
     if np.any(load < 0.0):
-        bead = int(np.argmax(load < 0.0)) + 1
+        body = int(np.argmax(load < 0.0)) + top
         raise InputError(scene.path, "added_force.force",
-                         f"the column cannot rest on the wall: the contact below bead {bead} "
-                         "would be in tension", "make the net static load on every bead downward")
-    static[1:] = load[:-1]
+                         f"the column cannot rest on the wall: the contact below body {body} "
+                         "(0 = striker, b = bead b) would be in tension",
+                         "make the net static load on every bead downward")
+    static[top:] = load[:-1]
     return static, float(load[-1])
 
 
 def _rest_positions(radius, stiffness, static, wall: Wall | None, wall_force: float) -> np.ndarray:
-    """z of every body centre (m) from the bottom up, overlaps delta = (F/k)^(2/3)."""
+    """z of every body centre (m) from the bottom up, overlaps delta = (F/k)^(2/3); the
+    striker's contact is unloaded (zero overlap) unless the striker rests on the column."""
     n = radius.size
     z = np.zeros(n)
     wall_overlap = hertz.overlap(wall_force, wall.stiffness) if wall is not None else 0.0
     z[n - 1] = radius[n - 1] - wall_overlap
-    for b in range(n - 2, 0, -1):
+    for b in range(n - 2, -1, -1):
         z[b] = z[b + 1] + radius[b] + radius[b + 1] - hertz.overlap(static[b], stiffness[b])
-    z[0] = z[1] + radius[1] + radius[0]  # the striker touches bead 1 with zero overlap
     return z

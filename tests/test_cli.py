@@ -1,0 +1,68 @@
+"""The simulate command: its outputs, and one-line errors for bad scenes."""
+
+import json
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+import yaml
+
+from analysis.inputs import REPO
+from tests.conftest import BASE
+
+SUMMARY_KEYS = {"scene", "wall_peak_N", "wall_peak_time_s", "engine", "timestep_s", "steps",
+                "wall_clock_s"}
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "analysis", *map(str, args)], cwd=REPO,
+                          capture_output=True, text=True)
+
+
+def test_simulate_writes_signals_and_summary(tmp_path):
+    scene = REPO / "inputs/scenes/single_container_solitary.yaml"
+    out = tmp_path / "out"
+    result = run_cli("simulate", scene, "--engine", "reference", "--out", out,
+                     "--duration", "1e-4")
+    assert result.returncode == 0, result.stderr
+    table = pd.read_csv(out / "signals.csv")
+    assert {"time_s", "wall_N", "top_N", "soft_N", "bottom_N", "energy_total_J",
+            "energy_ptfe_1_J"} <= set(table.columns)
+    # Samples at 0, dt_out, ..., duration inclusive: 1e-4 / 5e-7 + 1.
+    assert len(table) == 201
+    assert table["time_s"].iloc[-1] == pytest.approx(1e-4, rel=1e-12)
+    summary = json.loads((out / "summary.json").read_text())
+    assert SUMMARY_KEYS <= set(summary)
+    assert summary["scene"] == "single_container_solitary" and summary["steps"] == 10000
+
+
+def _write(tmp_path, data):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.mark.parametrize("change,key,words", [
+    ({"colour": "red"}, "(top level)", "colour"),
+    ({"chain": [{"material": "gold", "count": 2}]}, "chain[0].material", "unknown material"),
+    ({"sensors": {"top": 9}}, "sensors.top", "not in the chain"),
+    ({"run": {"duration": 1e-4, "timestep": 3e-8, "output_interval": 1e-6}},
+     "run.output_interval", "whole number"),
+    ({"striker": {"material": "al2o3", "mass": 1e-3}}, "striker", "exactly one"),
+    ({"bead_diameter": -1.0}, "bead_diameter", "minimum"),
+])
+def test_bad_scene_exits_2_with_one_line(tmp_path, change, key, words):
+    path = _write(tmp_path, {**BASE, **change})
+    out = tmp_path / "out"
+    result = run_cli("simulate", path, "--out", out)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert str(path) in lines[0] and key in lines[0] and words in lines[0] and "fix:" in lines[0]
+    assert not out.exists() or not any(out.iterdir())  # nothing half-written
+
+
+def test_missing_scene_file(tmp_path):
+    result = run_cli("simulate", tmp_path / "nope.yaml", "--out", tmp_path / "o")
+    assert result.returncode == 2 and "cannot read" in result.stderr
