@@ -1,0 +1,86 @@
+"""Reading LAMMPS dumps into the shared Trajectory, at full precision.
+
+- The per-atom dump is read with MDAnalysis' DumpReader. It stores positions, velocities
+  and forces as float32, so the full-precision z and vz are dumped again as per-atom
+  variables (v_z_full, v_vz_full) and read through ``additional_columns``, which stay
+  float64; the wall's force on the bottom bead (fix wall/gran ... contacts, column 4 = fz)
+  likewise. ``convert_units=False``: the dump is in SI and MDAnalysis must not rescale it.
+- The per-contact dump (compute pair/local force + property/local patom1 patom2, dump
+  local) is read with pandas. Its rows are unordered; they are joined on the atom ids.
+  Contact c joins atoms c+1 and c+2 (bodies c and c+1); a contact not listed carries 0.
+"""
+
+import warnings
+
+import numpy as np
+import pandas as pd
+from MDAnalysis.coordinates.LAMMPS import DumpReader
+
+from analysis.errors import EngineError
+from analysis.model import ChainModel
+from analysis.trajectory import Trajectory
+
+WALL_COLUMN = "f_wall[4]"
+
+
+def read_atoms(path, n_bodies: int, has_wall: bool):
+    """Steps, z (m), vz (m/s) and wall force (N) per frame from the per-atom dump."""
+    columns = ["v_z_full", "v_vz_full"] + ([WALL_COLUMN] if has_wall else [])
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Reader has no dt information")
+        reader = DumpReader(str(path), additional_columns=columns, convert_units=False)
+        if reader.n_atoms != n_bodies:
+            raise EngineError(f"{path}: {reader.n_atoms} atoms, the model has {n_bodies}")
+        steps, z, vz, wall = [], [], [], []
+        for ts in reader:
+            steps.append(int(ts.data["step"]))
+            z.append(np.asarray(ts.data["v_z_full"], dtype=float))
+            vz.append(np.asarray(ts.data["v_vz_full"], dtype=float))
+            wall.append(float(ts.data[WALL_COLUMN][-1]) if has_wall else 0.0)
+        reader.close()
+    return np.array(steps), np.array(z), np.array(vz), np.array(wall)
+
+
+def read_contacts(path) -> pd.DataFrame:
+    """Long table (step, atom_1, atom_2, force_N) of a 'dump local' file."""
+    rows, step, lines = [], None, iter(open(path))
+    for line in lines:
+        if line.startswith("ITEM: TIMESTEP"):
+            step = int(next(lines))
+        elif line.startswith("ITEM: NUMBER OF ENTRIES"):
+            count = int(next(lines))
+        elif line.startswith("ITEM: ENTRIES"):
+            for _ in range(count):
+                a, b, force = next(lines).split()
+                rows.append((step, int(a), int(b), float(force)))
+    return pd.DataFrame(rows, columns=["step", "atom_1", "atom_2", "force_N"])
+
+
+def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int) -> np.ndarray:
+    """(n_samples, n_contacts) compressive force of contact c = atoms (c+1, c+2)."""
+    lo = table[["atom_1", "atom_2"]].min(axis=1)
+    hi = table[["atom_1", "atom_2"]].max(axis=1)
+    far = (hi - lo != 1) & (table["force_N"] != 0.0)
+    if far.any():
+        row = table[far].iloc[0]
+        raise EngineError(f"atoms {row.atom_1} and {row.atom_2} are in contact at step "
+                          f"{row.step} but are not neighbours in the chain")
+    frame = pd.Series(np.arange(steps.size), index=steps)
+    out = np.zeros((steps.size, n_bodies - 1))
+    adjacent = (hi - lo) == 1
+    out[frame.loc[table["step"][adjacent]].to_numpy(),
+        (lo[adjacent] - 1).to_numpy()] = table["force_N"][adjacent].to_numpy()
+    return out
+
+
+def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float) -> Trajectory:
+    run = model.scene.run
+    steps, z, vz, wall = read_atoms(atoms_path, model.n_bodies, model.wall is not None)
+    expected = np.arange(0, run.steps + 1, run.steps_per_output)
+    if not np.array_equal(steps, expected):
+        raise EngineError(f"{atoms_path}: dumped steps {steps[:3]}...{steps[-1:]} are not "
+                          f"0, {run.steps_per_output}, ..., {run.steps}")
+    forces = contact_matrix(read_contacts(contacts_path), steps, model.n_bodies)
+    return Trajectory(engine="lammps", time_s=steps * run.timestep, position_m=z,
+                      velocity_m_s=vz, contact_force_N=forces, wall_force_N=wall,
+                      timestep_s=run.timestep, steps=run.steps, wall_clock_s=wall_clock_s)
