@@ -6,7 +6,6 @@ Source: K. L. Johnson, Contact Mechanics (CUP 1985), sections 4.2 and 11.4;
 V. F. Nesterenko, Dynamics of Heterogeneous Materials (Springer 2001), chapter 1.
 """
 
-import math
 
 import numpy as np
 

@@ -1,4 +1,4 @@
-"""Reading YAML input files and validating them against the closed JSON schemas in inputs/schemas/."""
+"""Reading YAML input files and validating them against the closed schemas in inputs/schemas/."""
 
 import json
 import re

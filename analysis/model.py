@@ -76,13 +76,14 @@ class ChainModel:
         times = []
         for c, k in enumerate(self.contact_stiffness):
             m_star = hertz.reduced_mass(self.mass[c], self.mass[c + 1])
-            times.append(hertz.contact_time(m_star, k, v))
+            if v > 0.0:
+                times.append(hertz.contact_time(m_star, k, v))
             if self.static_contact_force[c] > 0:
                 k_lin = 1.5 * k * math.sqrt(hertz.overlap(self.static_contact_force[c], k))
                 times.append(math.pi * math.sqrt(m_star / k_lin))
-        if self.wall is not None:
+        if self.wall is not None and v > 0.0:
             times.append(hertz.contact_time(self.mass[-1], self.wall.stiffness, v))
-        return min(times)
+        return min(times, default=math.inf)
 
 
 def _sections(scene: Scene) -> tuple[SectionSpan, ...]:

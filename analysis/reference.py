@@ -28,7 +28,7 @@ def _forces(z, contact_length, k, has_wall, k_wall, bottom_radius, has_body_forc
             f, contact_force):
     """Fill contact_force (per contact) and f (net force on each body); return the wall force.
 
-    contact_length[c] = radius[c] + radius[c+1], so delta_c = contact_length[c] - (z[c] - z[c+1])."""
+    contact_length[c] = radius[c] + radius[c+1]: delta_c = contact_length[c] - (z[c] - z[c+1])."""
     n = z.size
     for c in range(n - 1):
         contact_force[c] = hertz_force(k[c], contact_length[c] - (z[c] - z[c + 1]))

@@ -32,7 +32,8 @@ def test_free_fall_is_exact(make_model):
     traj = reference.simulate(model)
     t = traj.time_s[:, None]
     # 1e-12 m: round-off of 1e5 position updates on 0.05 m coordinates (1e5 * 1e-17 m).
-    np.testing.assert_allclose(traj.position_m, model.position - 0.5 * 9.81 * t**2, atol=1e-12, rtol=0)
+    np.testing.assert_allclose(traj.position_m, model.position - 0.5 * 9.81 * t**2,
+                               atol=1e-12, rtol=0)
     assert np.abs(traj.contact_force_N).max() < 1e-9  # N; contacts stay (numerically) unloaded
 
 

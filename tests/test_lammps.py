@@ -1,0 +1,134 @@
+"""Tier 3: the LAMMPS engine: rendered inputs, analytic collisions, rest, cross-code check."""
+
+import os
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from analysis import lammps, reference
+from analysis import model as chain_model
+from analysis import scene as scenes
+from analysis.errors import EngineError
+from analysis.inputs import REPO
+from tests.conftest import two_sphere_collision
+from tests.test_hertz_collision import MASS, SPEED, analytic
+
+GOLDEN = Path(__file__).parent / "golden"
+GOLDEN_SCENES = ["double_container_precompressed_solitary", "uniform_steel_shock"]
+
+
+def _render(model, tmp_path):
+    lammps.render(model, tmp_path)
+    return (tmp_path / lammps.INPUT_FILE).read_text(), (tmp_path / lammps.DATA_FILE).read_text()
+
+
+@pytest.mark.parametrize("name", GOLDEN_SCENES)
+def test_rendered_input_matches_golden_file(name, tmp_path):
+    """Pins the rendered text; after an intended change, regenerate with
+    UPDATE_GOLDEN=1 pytest tests/test_lammps.py and review the diff."""
+    scene = scenes.load(REPO / f"inputs/scenes/{name}.yaml")
+    # The relative path the pipeline passes, so the header is machine-independent.
+    scene = replace(scene, path=f"inputs/scenes/{name}.yaml")
+    text, data = _render(chain_model.build(scene), tmp_path)
+    for suffix, rendered in (("lmp", text), ("data", data)):
+        golden = GOLDEN / f"{name}.{suffix}"
+        if os.environ.get("UPDATE_GOLDEN"):
+            golden.write_text(rendered)
+        assert rendered == golden.read_text()
+
+
+EFFECT_COMMANDS = {"gravity": "fix             gravity all gravity",
+                   "added_force": "fix             added_force added_force addforce",
+                   "wall": "fix             wall bottom_bead wall/gran"}
+
+
+@pytest.mark.parametrize("effect", list(EFFECT_COMMANDS))
+def test_effect_block_appears_only_when_named(make_model, tmp_path, effect):
+    keys = {"wall": {"material": "steel316"}, "gravity": 9.81,
+            "added_force": {"beads": [1], "force": 2.38}}
+    with_it, _ = _render(make_model(**keys), tmp_path / "with")
+    without, _ = _render(make_model(**{**keys, effect: None}), tmp_path / "without")
+    assert EFFECT_COMMANDS[effect] in with_it
+    assert EFFECT_COMMANDS[effect] not in without
+    for other, command in EFFECT_COMMANDS.items():
+        if other != effect:
+            assert command in without
+    if effect == "wall":
+        assert "f_wall[4]" not in without
+
+
+@pytest.mark.parametrize("mat1,mat2", [("steel316", "steel316"), ("steel316", "ptfe")])
+def test_lammps_two_bead_collision_against_analytic(make_model, tmp_path, mat1, mat2):
+    """Peak overlap and force of a sphere-sphere collision in LAMMPS against Hertz, with
+    E* computed independently from E and nu: a wrongly mixed cross modulus fails."""
+    delta_a, force_a, t_c_a = analytic(mat1, mat2)
+    dt = t_c_a / 5000  # 5000 steps per contact: the peak is resolved to ~1e-7
+    model = two_sphere_collision(make_model, mat1, mat2, MASS[mat1], MASS[mat2], SPEED,
+                                 timestep=dt, duration=round(0.6 * t_c_a / dt) * dt,
+                                 output_interval=dt)
+    traj = lammps.simulate(model, tmp_path)
+    overlap = model.radius[0] + model.radius[1] - (traj.position_m[:, 0] - traj.position_m[:, 1])
+    # 1e-5: sampling every step puts a sample within dt/2 of the peak (error ~(dt/t_c)^2 ~ 1e-7);
+    # the rest is the integration error. A mis-mixed modulus is off by percent.
+    assert traj.contact_force_N[:, 0].max() == pytest.approx(force_a, rel=1e-5)
+    assert overlap.max() == pytest.approx(delta_a, rel=1e-5)
+
+
+def test_lammps_bead_on_wall_stays_at_rest(make_model, tmp_path):
+    model = make_model(chain=[{"material": "steel316", "count": 1}],
+                       striker={"material": "al2o3", "mass": 0.47e-3, "velocity": 0.0},
+                       wall={"material": "steel316"}, gravity=9.81,
+                       run={"duration": 1.0e-3, "timestep": 1.0e-8, "output_interval": 1.0e-5})
+    traj = lammps.simulate(model, tmp_path)
+    # Same bound as the reference test: 1e-9 m/s over 1 ms.
+    assert np.abs(traj.velocity_m_s).max() < 1e-9
+    # The wall carries the weight of bead and striker, to round-off.
+    np.testing.assert_allclose(traj.wall_force_N, 9.81 * model.mass.sum(), rtol=1e-9)
+
+
+def test_lammps_agrees_with_reference_on_a_small_chain(make_model, tmp_path):
+    """7 beads, steel and PTFE, wall, gravity and an added force, same dt: both codes are
+    velocity Verlet on the same model, so they differ only by floating-point round-off."""
+    model = make_model(chain=[{"material": "steel316", "count": 3},
+                              {"material": "ptfe", "count": 2},
+                              {"material": "steel316", "count": 2}],
+                       wall={"material": "steel316"}, gravity=9.81,
+                       added_force={"beads": [1], "force": 2.38},
+                       sensors={"top": 2, "soft": 4, "bottom": 7},
+                       run={"duration": 3.0e-4, "timestep": 1.0e-8, "output_interval": 1.0e-6})
+    ref = reference.simulate(model)
+    lmp = lammps.simulate(model, tmp_path)
+    assert lmp.wall_force_N.max() > 2.38 + 1.0  # the pulse has reached the wall
+    scale = ref.contact_force_N.max()
+    # 1e-8 of the largest force: round-off (1e-16 per operation) amplified by the chain's
+    # sensitivity over 3e4 steps; measured ~1e-10. A wrong stiffness or a missing effect
+    # shows at 1e-3 or more.
+    np.testing.assert_allclose(lmp.contact_force_N, ref.contact_force_N, rtol=0, atol=1e-8 * scale)
+    np.testing.assert_allclose(lmp.wall_force_N, ref.wall_force_N, rtol=0, atol=1e-8 * scale)
+    np.testing.assert_allclose(lmp.velocity_m_s, ref.velocity_m_s, rtol=0,
+                               atol=1e-8 * np.abs(ref.velocity_m_s).max())
+
+
+def test_lammps_error_is_surfaced(make_model, tmp_path, monkeypatch):
+    model = make_model()
+    real_render = lammps.render
+
+    def broken_render(model, workdir):
+        path = real_render(model, workdir)
+        path.write_text(path.read_text().replace("fix             integrate all nve",
+                                                 "fix             integrate all nve/bogus"))
+        return path
+
+    monkeypatch.setattr(lammps, "render", broken_render)
+    with pytest.raises(EngineError, match=r"ERROR: .*nve/bogus"):
+        lammps.simulate(model, tmp_path)
+
+
+def test_missing_lmp_is_a_clear_error(monkeypatch, tmp_path):
+    monkeypatch.setattr(lammps.sys, "executable", str(tmp_path / "python"))
+    monkeypatch.setenv("PATH", str(tmp_path))
+    with pytest.raises(EngineError, match="lmp' not found"):
+        lammps.executable()
+
