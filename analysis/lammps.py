@@ -11,7 +11,6 @@ import re
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import jinja2
@@ -20,7 +19,7 @@ from analysis import dumps
 from analysis.errors import EngineError
 from analysis.inputs import REPO
 from analysis.model import ChainModel
-from analysis.trajectory import Trajectory  # noqa: F401  (the type simulate returns)
+from analysis.trajectory import Trajectory
 
 TEMPLATES = REPO / "templates"
 INPUT_FILE, DATA_FILE, LOG_FILE = "in.lammps", "chain.data", "log.lammps"
@@ -119,8 +118,16 @@ def _lammps_error(log_text: str, stderr: str) -> str:
     return lines[0] if lines else (stderr.strip().splitlines() or ["(no error text)"])[-1]
 
 
-def run(workdir: Path) -> float:
-    """Run lmp on workdir/in.lammps; return the 'Loop time' of its run (s), from the log."""
+def loop_time(log_path: Path) -> float:
+    """The 'Loop time' of the run (s) that LAMMPS wrote in its log: integration and dumps."""
+    loop = re.search(r"Loop time of ([0-9.eE+-]+)", Path(log_path).read_text())
+    if loop is None:
+        raise EngineError(f"LAMMPS finished without a 'Loop time' line in {log_path}")
+    return float(loop.group(1))
+
+
+def run(workdir: Path) -> None:
+    """Run lmp on workdir/in.lammps; a failure raises EngineError with LAMMPS' ERROR line."""
     workdir = Path(workdir)
     cmd = [executable(), "-in", INPUT_FILE, "-log", LOG_FILE, "-screen", "none", "-nocite"]
     proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True)
@@ -129,20 +136,17 @@ def run(workdir: Path) -> float:
     if proc.returncode != 0 or "ERROR" in log_text:
         raise EngineError(f"LAMMPS failed on {workdir / INPUT_FILE} (exit {proc.returncode}): "
                           f"{_lammps_error(log_text, proc.stderr)}; log: {log_path}")
-    loop = re.search(r"Loop time of ([0-9.eE+-]+)", log_text)
-    if loop is None:
-        raise EngineError(f"LAMMPS finished without a 'Loop time' line in {log_path}")
-    return float(loop.group(1))
 
 
-def simulate(model: ChainModel, workdir: Path | None = None) -> Trajectory:
-    """Render, run and parse; the LAMMPS files stay in workdir (a scratch folder if None)."""
-    if workdir is None:
-        import tempfile
-        workdir = Path(tempfile.mkdtemp(prefix=f"lammps_{model.scene.name}_"))
-    workdir = Path(workdir) / "lammps"
+def parse(model: ChainModel, workdir: Path) -> Trajectory:
+    """The Trajectory of a finished run in workdir; wall_clock_s is LAMMPS' own Loop time."""
+    workdir = Path(workdir)
+    return dumps.read(model, workdir / ATOMS_DUMP, workdir / CONTACTS_DUMP,
+                      wall_clock_s=loop_time(workdir / LOG_FILE))
+
+
+def simulate(model: ChainModel, workdir: Path) -> Trajectory:
+    """Render, run and parse; the LAMMPS files stay in workdir."""
     render(model, workdir)
-    start = time.perf_counter()
     run(workdir)
-    elapsed = time.perf_counter() - start
-    return dumps.read(model, workdir / ATOMS_DUMP, workdir / CONTACTS_DUMP, wall_clock_s=elapsed)
+    return parse(model, workdir)

@@ -1,20 +1,21 @@
-"""Run one scene in one engine and write its outputs (the body of ``simulate``)."""
+"""Steps of a scene's run, each reading and writing files: what the CLI and the Snakefile call.
 
-import json
-import os
-import tempfile
+simulate_to = (integrate | render + run LAMMPS + parse) then write_signals.
+"""
+
 from pathlib import Path
 
 from analysis import model as chain_model
 from analysis import observables, reference
+from analysis.files import atomic_write, write_json
 from analysis.scene import Scene
 from analysis.trajectory import Trajectory
 
 ENGINES = ("reference", "lammps")
 
 
-def run_engine(model: chain_model.ChainModel, engine: str, workdir: Path | None = None
-               ) -> Trajectory:
+def run_engine(model: chain_model.ChainModel, engine: str, workdir: Path) -> Trajectory:
+    """Trajectory of the model in one engine; LAMMPS keeps its files in workdir."""
     if engine == "reference":
         return reference.simulate(model)
     if engine == "lammps":
@@ -23,30 +24,28 @@ def run_engine(model: chain_model.ChainModel, engine: str, workdir: Path | None 
     raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
 
 
-def _atomic_write(path: Path, write) -> None:
-    """Write through a temporary file in the same folder, so no half-written file remains."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    os.close(fd)
-    try:
-        write(tmp)
-        os.chmod(tmp, 0o644)  # mkstemp makes it private; outputs are ordinary files
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def simulate_to(scene: Scene, engine: str, out: Path) -> dict:
-    """Simulate the scene and write out/signals.csv, out/summary.json, out/trajectory.npz."""
+def write_signals(scene: Scene, traj: Trajectory, out: Path) -> dict:
+    """Write out/signals.csv and out/summary.json from a trajectory; return the summary."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     model = chain_model.build(scene)
-    traj = run_engine(model, engine, out)
     table = observables.signals(model, traj)
     summary = observables.summary(model, traj, table)
-    _atomic_write(out / "trajectory.npz", traj.save)
-    _atomic_write(out / "signals.csv",
-                  lambda p: table.to_csv(p, index=False, float_format="%.17g"))
-    _atomic_write(out / "summary.json",
-                  lambda p: Path(p).write_text(json.dumps(summary, indent=2) + "\n"))
+    atomic_write(out / "signals.csv",
+                 lambda p: table.to_csv(p, index=False, float_format="%.17g"))
+    write_json(out / "summary.json", summary)
     return summary
+
+
+def save_trajectory(traj: Trajectory, path: Path) -> None:
+    atomic_write(path, traj.save)
+
+
+def simulate_to(scene: Scene, engine: str, out: Path) -> dict:
+    """Simulate the scene; write out/trajectory.npz, out/signals.csv and out/summary.json
+    (and, for LAMMPS, its input, data, log and dumps in out/lammps/)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    traj = run_engine(chain_model.build(scene), engine, out / "lammps")
+    save_trajectory(traj, out / "trajectory.npz")
+    return write_signals(scene, traj, out)
