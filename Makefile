@@ -15,7 +15,7 @@ $(STAMP): envs/requirements.txt
 	touch $(STAMP)
 
 reproduce: $(STAMP)
-	$(BIN)/snakemake --cores $(CORES)
+	PATH="$(abspath $(BIN)):$$PATH" snakemake --cores $(CORES)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

@@ -1,4 +1,13 @@
-"""LAMMPS against the reference integrator, for one scene at the same timestep."""
+"""LAMMPS against the reference integrator, for one scene at the same timestep.
+
+Some scenes are chaotic: under the 63 g striker the beads rattle, and a perturbation of
+1e-12 in the striker's speed changes the late wall force by tens of percent. Round-off
+differences between two correct codes grow the same way. So the comparison has a
+*predictability horizon*: the first time a reference run with the striker's speed scaled by
+1 + 1e-12 departs from the unperturbed one by more than 0.1 % of a force's peak, in any
+force signal. Before it, both codes must agree closely; after it, each code gives one
+equally valid sample of a chaotic evolution and only statistics can be compared.
+"""
 
 import json
 from pathlib import Path
@@ -6,10 +15,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from analysis import metrics, observables
+from analysis import metrics
 from analysis.files import write_json
 
 PEAK_TOLERANCE = 0.005  # the wall peaks of the two codes must differ by less than 0.5 %
+DEPARTURE = 1e-3        # a departure of 0.1 % of a signal's peak ends the horizon
 
 
 def relative_l2(a: np.ndarray, b: np.ndarray) -> float:
@@ -20,20 +30,54 @@ def relative_l2(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.linalg.norm(da - db) / norm) if norm > 0 else float(np.linalg.norm(da))
 
 
-def compare(lammps: pd.DataFrame, reference: pd.DataFrame, lammps_summary: dict,
-            reference_summary: dict) -> dict:
+def force_columns(table: pd.DataFrame) -> list[str]:
+    return [c for c in table.columns if c.endswith("_N")]
+
+
+def predictability_horizon(reference: pd.DataFrame, perturbed: pd.DataFrame) -> float:
+    """First time (s) the perturbed reference departs from the reference by more than
+    DEPARTURE of a force signal's peak; the run's end if it never does."""
+    t = reference["time_s"].to_numpy()
+    first = t.size
+    for column in force_columns(reference):
+        a, b = metrics.dynamic(reference[column].to_numpy()), metrics.dynamic(perturbed[column].to_numpy())
+        scale = np.abs(a).max()
+        departed = np.flatnonzero(np.abs(a - b) > DEPARTURE * scale) if scale > 0 else []
+        if len(departed):
+            first = min(first, int(departed[0]))
+    return float(t[first - 1]) if first < t.size else float(t[-1])
+
+
+def _wall_peak(table: pd.DataFrame, until: float) -> float:
+    within = table[table["time_s"] <= until]
+    return float(metrics.dynamic(within["wall_N"].to_numpy()).max())
+
+
+def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFrame,
+            lammps_summary: dict, reference_summary: dict) -> dict:
     if not np.array_equal(lammps["time_s"].to_numpy(), reference["time_s"].to_numpy()):
         raise ValueError("the two runs were not sampled at the same times")
-    peak_l, peak_r = observables.wall_peak(lammps)[0], observables.wall_peak(reference)[0]
-    force_columns = [c for c in reference.columns if c.endswith("_N")]
-    peak_difference = abs(peak_l - peak_r) / abs(peak_r)
+    end = float(reference["time_s"].iloc[-1])
+    horizon = predictability_horizon(reference, perturbed)
+    peaks = {"lammps": _wall_peak(lammps, end), "reference": _wall_peak(reference, end)}
+    within = {"lammps": _wall_peak(lammps, horizon), "reference": _wall_peak(reference, horizon)}
+    difference = abs(peaks["lammps"] - peaks["reference"]) / abs(peaks["reference"])
+    difference_within = abs(within["lammps"] - within["reference"]) / abs(within["reference"])
+    early = reference["time_s"] <= horizon
     return {
         "scene": reference_summary["scene"],
-        "wall_peak_N": {"lammps": peak_l, "reference": peak_r},
-        "wall_peak_relative_difference": peak_difference,
-        "wall_peak_agrees": bool(peak_difference < PEAK_TOLERANCE),
+        "wall_peak_N": peaks,
+        "wall_peak_relative_difference": difference,
+        "predictability_horizon_s": horizon,
+        "chaotic": horizon < end,
+        "wall_peak_within_horizon_N": within,
+        "wall_peak_within_horizon_relative_difference": difference_within,
+        "wall_peak_agrees": bool(difference_within < PEAK_TOLERANCE),
         "relative_l2": {c: relative_l2(lammps[c].to_numpy(), reference[c].to_numpy())
-                        for c in force_columns},
+                        for c in force_columns(reference)},
+        "relative_l2_within_horizon": {
+            c: relative_l2(lammps[c][early].to_numpy(), reference[c][early].to_numpy())
+            for c in force_columns(reference)},
         "energy_total_max_difference_J": float(
             np.abs(lammps["energy_total_J"] - reference["energy_total_J"]).max()),
         "wall_clock_s": {"lammps": lammps_summary["wall_clock_s"],
@@ -47,9 +91,10 @@ def _read(folder: Path):
             json.loads((folder / "summary.json").read_text()))
 
 
-def compare_files(lammps_dir, reference_dir, out) -> dict:
-    """Compare two engine output folders (signals.csv, summary.json); write out as JSON."""
+def compare_files(lammps_dir, reference_dir, perturbed_dir, out) -> dict:
+    """Compare engine output folders (signals.csv, summary.json); write out as JSON."""
     (sig_l, sum_l), (sig_r, sum_r) = _read(Path(lammps_dir)), _read(Path(reference_dir))
-    result = compare(sig_l, sig_r, sum_l, sum_r)
+    sig_p, _ = _read(Path(perturbed_dir))
+    result = compare(sig_l, sig_r, sig_p, sum_l, sum_r)
     write_json(out, result)
     return result

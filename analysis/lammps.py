@@ -1,7 +1,7 @@
 """The LAMMPS engine: ChainModel -> input and data files -> lmp run -> dumps -> Trajectory.
 
-Templates live in templates/ and are rendered with StrictUndefined, so a context key the
-template needs and this module does not give is an error, not an empty string. LAMMPS runs
+Templates live in templates/ and are rendered by analysis.templating with StrictUndefined,
+so a context key the template needs and this module does not give is an error. LAMMPS runs
 as the ``lmp`` executable of the pip wheel (lammps[mpi]) in the same environment as Python,
 which sets up its own MPICH library path. Its log stays beside the outputs.
 """
@@ -13,31 +13,13 @@ import subprocess
 import sys
 from pathlib import Path
 
-import jinja2
-
-from analysis import dumps
+from analysis import dumps, templating
 from analysis.errors import EngineError
-from analysis.inputs import REPO
 from analysis.model import ChainModel
 from analysis.trajectory import Trajectory
 
-TEMPLATES = REPO / "templates"
 INPUT_FILE, DATA_FILE, LOG_FILE = "in.lammps", "chain.data", "log.lammps"
 ATOMS_DUMP, CONTACTS_DUMP = "atoms.dump", "contacts.dump"
-
-
-def full(value) -> str:
-    """A float written with every digit needed to read back the same double (repr)."""
-    return repr(float(value))
-
-
-def environment() -> jinja2.Environment:
-    """The one place the templates' Jinja2 environment and filters are set up."""
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES),
-                             undefined=jinja2.StrictUndefined, trim_blocks=True,
-                             lstrip_blocks=True, keep_trailing_newline=True)
-    env.filters["full"] = full
-    return env
 
 
 def _modulus_for(stiffness: float, reduced_radius: float) -> float:
@@ -97,9 +79,9 @@ def render(model: ChainModel, workdir: Path) -> Path:
     """Write in.lammps and chain.data for the model into workdir; return the input's path."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    env, ctx = environment(), context(model)
-    (workdir / DATA_FILE).write_text(env.get_template("chain.data.j2").render(ctx))
-    (workdir / INPUT_FILE).write_text(env.get_template("chain.lmp.j2").render(ctx))
+    ctx = context(model)
+    (workdir / DATA_FILE).write_text(templating.render("chain.data.j2", ctx))
+    (workdir / INPUT_FILE).write_text(templating.render("chain.lmp.j2", ctx))
     return workdir / INPUT_FILE
 
 

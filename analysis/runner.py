@@ -43,9 +43,9 @@ def save_trajectory(traj: Trajectory, path: Path) -> None:
 
 def simulate_to(scene: Scene, engine: str, out: Path) -> dict:
     """Simulate the scene; write out/trajectory.npz, out/signals.csv and out/summary.json
-    (and, for LAMMPS, its input, data, log and dumps in out/lammps/)."""
+    (and, for LAMMPS, its input, data, log and dumps in out/run/)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    traj = run_engine(chain_model.build(scene), engine, out / "lammps")
+    traj = run_engine(chain_model.build(scene), engine, out / "run")
     save_trajectory(traj, out / "trajectory.npz")
     return write_signals(scene, traj, out)

@@ -82,6 +82,11 @@ class Scene:
         return replace(self, run=run)
 
 
+def with_striker_speed_scaled(scene: Scene, factor: float) -> Scene:
+    """The same scene with the striker's impact speed multiplied by factor (a perturbation)."""
+    return replace(scene, striker=replace(scene.striker, velocity=scene.striker.velocity * factor))
+
+
 def _is_whole(ratio: float) -> bool:
     return abs(ratio - round(ratio)) <= 1e-9 * max(1.0, abs(ratio)) and round(ratio) >= 1
 

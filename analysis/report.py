@@ -1,0 +1,43 @@
+"""The report: results/report.md, from the claims, the cross-code comparisons and the figures."""
+
+import inspect
+import json
+from pathlib import Path
+
+from analysis import claims, compare, metrics
+from analysis.files import write_json, write_text
+from analysis.results import Results
+from analysis.templating import render
+
+METHODS = [("Wall peak", "largest rise of the wall force above its value at t = 0."),
+           ("Arrival", metrics.arrival_time), ("Pulse length", metrics.pulse_width),
+           ("Train length", metrics.train_duration), ("Rise time", metrics.rise_time),
+           ("Pulse count", metrics.pulse_count), ("Force impulse", metrics.impulse),
+           ("Speed", metrics.speed), ("First-rebound leak", metrics.first_rebound_leak),
+           ("Speed formula", claims.speed_between), ("Trapped energy", claims.late_soft_fraction)]
+
+
+def _method_text(item) -> str:
+    return item if isinstance(item, str) else " ".join(inspect.getdoc(item).split())
+
+
+def write(results_root: Path, scenes: list[str], figures: list[Path], out: Path) -> None:
+    """Write the report markdown to out and the claims table beside it (claims.json)."""
+    out = Path(out)
+    results = Results(results_root)
+    rows = claims.evaluate(results, set(scenes))
+    comparisons = [json.loads((Path(results_root) / s / "comparison.json").read_text())
+                   for s in scenes]
+    calibrated = "uniform_steel_solitary" if "uniform_steel_solitary" in scenes else scenes[0]
+    striker = results.summary(calibrated, "reference")
+    first = results.model(calibrated).scene.striker
+    context = {
+        "claims": rows, "comparisons": comparisons, "tolerance": compare.PEAK_TOLERANCE,
+        "methods": [{"name": n, "text": _method_text(m)} for n, m in METHODS],
+        "figures": [{"title": Path(f).stem.replace("_", " "),
+                     "path": str(Path(f).relative_to(out.parent))} for f in figures],
+        "striker": {"drop_height_m": first.drop_height or 0.0,
+                    "velocity_m_s": striker["striker_velocity_m_s"]},
+    }
+    write_json(out.with_name("claims.json"), rows)
+    write_text(out, render("report.md.j2", context))
