@@ -3,24 +3,30 @@
 # Run from the repository root: `make reproduce` (or `snakemake --cores 2` inside .venv).
 # Only wiring lives here; every step is a command of the analysis package.
 
+import sys
 from pathlib import Path
 
-from snakemake.utils import validate
+from analysis.errors import InputError
+from analysis.inputs import validate
 
 
 configfile: "inputs/pipeline.yaml"
 
 
-validate(config, "inputs/schemas/pipeline.schema.json")
-
 ALL_SCENES = sorted(p.stem for p in Path("inputs/scenes").glob("*.yaml"))
-SCENES = ALL_SCENES if config["scenes"] == "all" else list(config["scenes"])
-UNKNOWN = sorted(set(SCENES) - set(ALL_SCENES))
-if UNKNOWN:
-    raise ValueError(
-        f"inputs/pipeline.yaml: scenes: unknown scene(s) {', '.join(UNKNOWN)}; "
-        f"fix: use file stems of inputs/scenes/*.yaml"
-    )
+try:
+    validate(config, "pipeline.schema.json", "inputs/pipeline.yaml")
+    SCENES = ALL_SCENES if config["scenes"] == "all" else list(config["scenes"])
+    UNKNOWN = sorted(set(SCENES) - set(ALL_SCENES))
+    if UNKNOWN:
+        raise InputError(
+            "inputs/pipeline.yaml",
+            "scenes",
+            f"unknown scene(s) {', '.join(UNKNOWN)}",
+            "use file stems of inputs/scenes/*.yaml, or 'all'",
+        )
+except InputError as error:
+    sys.exit(f"error: {error}")
 
 # Figures across scenes need these scenes; they are made only when all are selected.
 SUMMARY_SCENES = [
@@ -48,6 +54,17 @@ TEMPLATES = sorted(str(p) for p in Path("templates").rglob("*.lmp.j2")) + [
 ENV = "envs/pipeline.yaml"
 
 
+def code(*modules):
+    """The analysis modules a rule's output depends on: editing one reruns the rule."""
+    return [f"analysis/{m}.py" for m in modules]
+
+
+MODEL = code("scene", "model", "effects", "hertz", "materials", "inputs") + [
+    "inputs/materials.yaml",
+    "inputs/schemas/scene.schema.json",
+]
+
+
 wildcard_constraints:
     scene=r"[A-Za-z0-9_.-]+",
     engine="reference|lammps|perturbed",
@@ -61,6 +78,7 @@ rule all:
 rule integrate_reference:
     input:
         scene="inputs/scenes/{scene}.yaml",
+        code=MODEL + code("reference", "trajectory"),
     output:
         trajectory="results/{scene}/reference/trajectory.npz",
     log:
@@ -76,6 +94,7 @@ rule integrate_perturbed:
     # unperturbed run, the scene is chaotic and two correct codes may part (analysis.compare).
     input:
         scene="inputs/scenes/{scene}.yaml",
+        code=MODEL + code("reference", "trajectory"),
     output:
         trajectory="results/{scene}/perturbed/trajectory.npz",
     params:
@@ -93,6 +112,7 @@ rule render_lammps:
     input:
         scene="inputs/scenes/{scene}.yaml",
         templates=TEMPLATES,
+        code=MODEL + code("lammps", "templating"),
     output:
         lmp="results/{scene}/lammps/run/in.lammps",
         data="results/{scene}/lammps/run/chain.data",
@@ -132,6 +152,7 @@ rule parse_lammps:
         atoms="results/{scene}/lammps/run/atoms.dump",
         contacts="results/{scene}/lammps/run/contacts.dump",
         lammps_log="results/{scene}/lammps/run/log.lammps",
+        code=MODEL + code("dumps", "trajectory"),
     output:
         trajectory="results/{scene}/lammps/trajectory.npz",
     params:
@@ -148,6 +169,7 @@ rule signals:
     input:
         scene="inputs/scenes/{scene}.yaml",
         trajectory="results/{scene}/{engine}/trajectory.npz",
+        code=MODEL + code("observables"),
     output:
         signals="results/{scene}/{engine}/signals.csv",
         summary="results/{scene}/{engine}/summary.json",
@@ -168,6 +190,7 @@ rule compare:
         reference="results/{scene}/reference/signals.csv",
         reference_summary="results/{scene}/reference/summary.json",
         perturbed="results/{scene}/perturbed/signals.csv",
+        code=code("compare", "metrics"),
     output:
         comparison="results/{scene}/comparison.json",
     params:
@@ -190,6 +213,7 @@ rule scene_figures:
         trajectories=expand(
             "results/{{scene}}/{engine}/trajectory.npz", engine=["reference", "lammps"]
         ),
+        code=code("figures"),
     output:
         forces=report("results/{scene}/figures/forces.png", category="Scenes", subcategory="{scene}"),
         forces_pdf="results/{scene}/figures/forces.pdf",
@@ -215,6 +239,7 @@ rule summary_figures:
             scene=SUMMARY_SCENES,
             engine=["reference", "lammps"],
         ),
+        code=code("figures", "claims"),
     output:
         soft_energy=report("results/figures/soft_energy.png", category="Across scenes"),
         soft_energy_pdf="results/figures/soft_energy.pdf",
@@ -235,6 +260,7 @@ rule report:
             "results/{scene}/{engine}/trajectory.npz", scene=SCENES, engine=["reference", "lammps"]
         ),
         figures=SUMMARY_FIGURES + SCENE_FIGURES,
+        code=code("report", "claims", "metrics") + ["templates/report.md.j2"],
     output:
         report=report("results/report.md", category="Report"),
         claims="results/claims.json",

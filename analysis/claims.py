@@ -9,6 +9,8 @@ paper's value or the direction of the effect the paper describes.
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+
 from analysis import hertz, metrics, observables
 from analysis.results import Results
 
@@ -104,10 +106,14 @@ def soft_energy(r, scene, e):
 
 
 def late_soft_fraction(r, scene, e):
-    """Mean fraction of the striker's energy held in the soft sections over the last quarter
-    of the run."""
+    """Energy still trapped: the mean fraction of the striker's energy held in the soft
+    sections over the last quarter of the run, once the striker has left the chain (its
+    contact with bead 1 open for good); NaN if the striker is still pressing then."""
     fraction = soft_energy(r, scene, e)
-    return float(fraction[3 * fraction.size // 4:].mean())
+    traj = r.trajectory(scene, e)
+    touching = np.flatnonzero(traj.contact_force_N[:, 0] > 0.0)
+    start = max(3 * fraction.size // 4, int(touching[-1]) + 1 if touching.size else 0)
+    return float(fraction[start:].mean()) if start < fraction.size else float("nan")
 
 
 def on_signal(scene, column, metric):
@@ -238,8 +244,14 @@ def _claims() -> list[Claim]:
 CLAIMS = _claims()
 
 
-def evaluate(results: Results, available: set[str]) -> list[dict]:
-    """Rows of the claims table for the claims whose scenes are all in ``available``."""
+def evaluate(results: Results, available: set[str], horizons: dict[str, float] | None = None
+             ) -> list[dict]:
+    """Rows of the claims table for the claims whose scenes are all in ``available``.
+
+    ``horizons`` maps a chaotic scene to its predictability horizon (s, analysis.compare):
+    a claim using such a scene says so, since its values past the horizon are one sample
+    of a chaotic evolution, and the two codes may then differ."""
+    horizons = horizons or {}
     rows = []
     for claim in CLAIMS:
         if not set(claim.scenes) <= available:
@@ -249,6 +261,9 @@ def evaluate(results: Results, available: set[str]) -> list[dict]:
         verdict = verdicts["lammps"]
         if verdicts["reference"] != verdict:
             verdict += f" (reference: {verdicts['reference']})"
+        chaotic = [f"{s} after {horizons[s] * 1e3:.2f} ms" for s in claim.scenes if s in horizons]
+        if chaotic:
+            verdict += "; chaotic: " + ", ".join(chaotic)
         rows.append({"key": claim.key, "claim": claim.statement,
                      "paper_numerical": claim.paper_numerical or "-",
                      "paper_experimental": claim.paper_experimental or "-",

@@ -73,8 +73,8 @@ def _compare(args) -> int:
 def _scene_figures(args) -> int:
     from analysis import figures
     from analysis.results import Results
-    results = Results(args.results)
-    name = scenes.load(args.scene).name
+    results = Results(args.results, scenes_dir=Path(args.scene).parent)
+    name = Path(args.scene).stem
     out = Path(args.out_dir)
     figures.force_stack(results, name, out / "forces")
     figures.space_time(results, name, out / "space_time")
@@ -84,7 +84,7 @@ def _scene_figures(args) -> int:
 def _summary_figures(args) -> int:
     from analysis import figures
     from analysis.results import Results
-    results = Results(args.results)
+    results = Results(args.results, scenes_dir=args.scenes_dir)
     figures.soft_energy(results, Path(args.out_dir) / "soft_energy")
     figures.wall_forces(results, Path(args.out_dir) / "wall_forces")
     return 0
@@ -92,7 +92,8 @@ def _summary_figures(args) -> int:
 
 def _report(args) -> int:
     from analysis import report
-    report.write(Path(args.results), args.scenes, [Path(f) for f in args.figures], args.out)
+    report.write(Path(args.results), args.scenes, [Path(f) for f in args.figures], args.out,
+                 scenes_dir=args.scenes_dir)
     return 0
 
 
@@ -150,11 +151,13 @@ def parser() -> argparse.ArgumentParser:
     summ = command("summary-figures", _summary_figures, "figures across scenes", scene=False)
     summ.add_argument("--results", default="results")
     summ.add_argument("--out-dir", required=True)
+    summ.add_argument("--scenes-dir", default="inputs/scenes")
     rep = command("report", _report, "claims table and cross-code report", scene=False)
     rep.add_argument("--results", default="results")
     rep.add_argument("--scenes", nargs="+", required=True)
     rep.add_argument("--figures", nargs="*", default=[])
     rep.add_argument("--out", required=True)
+    rep.add_argument("--scenes-dir", default="inputs/scenes")
 
     cal = command("calibrate", _calibrate, "find the drop height giving a target wall peak")
     cal.add_argument("--target-wall-peak", type=float, required=True, help="N")

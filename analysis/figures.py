@@ -37,7 +37,8 @@ def force_stack(results: Results, scene: str, base: Path):
     columns = [(f"{name}_N", f"{name} (bead {bead}, {model.material[bead]})")
                for name, bead in sorted(model.scene.sensors.items(), key=lambda kv: kv[1])]
     columns.append(("wall_N", "wall"))
-    tables = {e: results.signals(scene, e) for e in claims.ENGINES}
+    # LAMMPS first, so the thin dashed reference is drawn over it and both stay visible.
+    tables = {e: results.signals(scene, e) for e in reversed(claims.ENGINES)}
     span = max(metrics.dynamic(tables["reference"][c].to_numpy()).max() for c, _ in columns)
     step = 1.1 * span
     fig, ax = plt.subplots(figsize=(6.5, 1.2 + 1.0 * len(columns)))
@@ -86,7 +87,7 @@ def soft_energy(results: Results, base: Path):
     fig, axes = plt.subplots(1, 2, figsize=(7.5, 3.0), sharey=True)
     for scene in SOFT_ENERGY_SCENES:
         ax = axes[0 if scene.endswith("solitary") else 1]
-        for engine in claims.ENGINES:
+        for engine in reversed(claims.ENGINES):
             t = results.signals(scene, engine)["time_s"] * US
             style = ENGINE_STYLE[engine]
             ax.plot(t, claims.soft_energy(results, scene, engine),

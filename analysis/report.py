@@ -6,7 +6,7 @@ from pathlib import Path
 
 from analysis import claims, compare, metrics
 from analysis.files import write_json, write_text
-from analysis.results import Results
+from analysis.results import SCENES_DIR, Results
 from analysis.templating import render
 
 METHODS = [("Wall peak", "largest rise of the wall force above its value at t = 0."),
@@ -21,13 +21,15 @@ def _method_text(item) -> str:
     return item if isinstance(item, str) else " ".join(inspect.getdoc(item).split())
 
 
-def write(results_root: Path, scenes: list[str], figures: list[Path], out: Path) -> None:
+def write(results_root: Path, scenes: list[str], figures: list[Path], out: Path,
+          scenes_dir: Path = SCENES_DIR) -> None:
     """Write the report markdown to out and the claims table beside it (claims.json)."""
     out = Path(out)
-    results = Results(results_root)
-    rows = claims.evaluate(results, set(scenes))
+    results = Results(results_root, scenes_dir)
     comparisons = [json.loads((Path(results_root) / s / "comparison.json").read_text())
                    for s in scenes]
+    horizons = {c["scene"]: c["predictability_horizon_s"] for c in comparisons if c["chaotic"]}
+    rows = claims.evaluate(results, set(scenes), horizons)
     calibrated = "uniform_steel_solitary" if "uniform_steel_solitary" in scenes else scenes[0]
     striker = results.summary(calibrated, "reference")
     first = results.model(calibrated).scene.striker

@@ -19,10 +19,6 @@ from analysis.trajectory import Trajectory
 SCENES_DIR = REPO / "inputs" / "scenes"
 
 
-def scene_path(name: str) -> Path:
-    return SCENES_DIR / f"{name}.yaml"
-
-
 def run_dir(results: Path, scene: str, engine: str) -> Path:
     return Path(results) / scene / engine
 
@@ -30,12 +26,13 @@ def run_dir(results: Path, scene: str, engine: str) -> Path:
 class Results:
     """Lazily loaded models, trajectories, signals and summaries of a results folder."""
 
-    def __init__(self, root: Path):
+    def __init__(self, root: Path, scenes_dir: Path = SCENES_DIR):
         self.root = Path(root)
+        self.scenes_dir = Path(scenes_dir)
 
     @cache  # noqa: B019  (one Results per report: the cache lives as long as it)
     def model(self, scene: str) -> chain_model.ChainModel:
-        return chain_model.build(scenes.load(scene_path(scene)))
+        return chain_model.build(scenes.load(self.scenes_dir / f"{scene}.yaml"))
 
     @cache  # noqa: B019
     def trajectory(self, scene: str, engine: str) -> Trajectory:

@@ -46,4 +46,4 @@ gravity: 9.81
 # Sensors: bead 3 (steel) near the top; bead 16 (PTFE) at mid-chain; bead 29 (steel),
 # four beads above the wall.
 sensors: {top: 3, middle: 16, bottom: 29}
-run: {duration: 5.0e-3, timestep: 1.0e-8, output_interval: 5.0e-7}
+run: {duration: 1.0e-2, timestep: 1.0e-8, output_interval: 1.0e-6}   # until the heavy striker has left (5-9 ms)

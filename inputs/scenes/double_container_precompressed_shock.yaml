@@ -22,4 +22,4 @@ added_force: {beads: [1], force: 2.38}
 # bead 11 in the middle of the first PTFE section (beads 9-13); bead 22 in the middle of
 # the second (beads 20-24); bead 29, four beads above the wall, in the bottom steel.
 sensors: {top: 4, soft_1: 11, soft_2: 22, bottom: 29}
-run: {duration: 5.0e-3, timestep: 1.0e-8, output_interval: 5.0e-7}
+run: {duration: 1.0e-2, timestep: 1.0e-8, output_interval: 1.0e-6}   # until the heavy striker has left (5-9 ms)

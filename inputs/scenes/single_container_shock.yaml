@@ -18,4 +18,4 @@ gravity: 9.81
 # bead 16 in the middle of the PTFE section (beads 12-21), where the pulse is trapped;
 # bead 29, four beads above the wall, in the bottom steel.
 sensors: {top: 4, soft: 16, bottom: 29}
-run: {duration: 5.0e-3, timestep: 1.0e-8, output_interval: 5.0e-7}
+run: {duration: 1.0e-2, timestep: 1.0e-8, output_interval: 1.0e-6}   # until the heavy striker has left (5-9 ms)

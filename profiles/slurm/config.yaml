@@ -1,0 +1,27 @@
+# Snakemake profile for a SLURM cluster (snakemake-executor-plugin-slurm, pinned in envs/).
+#   snakemake --profile profiles/slurm                       # uses the project's .venv on the nodes
+#   snakemake --profile profiles/slurm --sdm conda           # or builds envs/pipeline.yaml per rule
+# Set your account and partition below (or with --default-resources on the command line).
+executor: slurm
+jobs: 100
+latency-wait: 60
+retries: 1
+printshellcmds: true
+default-resources:
+  slurm_account: "CHANGE_ME"
+  slurm_partition: "CHANGE_ME"
+  runtime: 10          # minutes
+  mem_mb: 2000
+  cpus_per_task: 1
+set-resources:
+  run_lammps:          # ~1 us per step: 1e6 steps of a shock scene take a few seconds
+    runtime: 30
+    mem_mb: 2000
+  parse_lammps:        # MDAnalysis reads up to ~10^4 frames of the per-atom dump
+    runtime: 20
+    mem_mb: 4000
+  report:
+    runtime: 20
+    mem_mb: 8000
+  summary_figures:
+    mem_mb: 4000
