@@ -58,7 +58,8 @@ def _parse(args) -> int:
 
 
 def _signals(args) -> int:
-    summary = runner.write_signals(_scene(args), Trajectory.load(args.trajectory), args.out)
+    summary = runner.write_signals(chain_model.build(_scene(args)), Trajectory.load(args.trajectory),
+                                   args.out)
     print(json.dumps(summary))
     return 0
 

@@ -9,7 +9,10 @@
 
 The energy a section holds is what the wave brought to it: the kinetic energy of its beads
 plus, for its inner contacts and half of its two boundary contacts, the elastic energy in
-excess of the static state, U(delta) - U(delta0) - F0 (delta - delta0). Without
+excess of the static state, U(delta) - U(delta0) - F0 (delta - delta0). The wall is no body,
+so the bottom section holds all of the wall contact's energy; the striker is, so the top
+section holds half of the striker's contact. The sections then hold together exactly the
+energy the striker has given the chain. Without
 precompression (F0 = 0) this is exactly (2/5) F delta; with it, the term F0 (delta - delta0)
 removes the static load's work, which the body-force potential balances in the total, so
 the section energies of a column at rest are exactly zero and they are never negative.
@@ -63,8 +66,9 @@ def energies(model: ChainModel, traj: Trajectory) -> dict[str, np.ndarray]:
     kinetic = kinetic_body.sum(axis=1)
     out = {"energy_kinetic_J": kinetic, "energy_elastic_J": elastic,
            "energy_potential_J": potential, "energy_total_J": kinetic + elastic + potential}
-    # Contact c joins body c and c+1: bead b has contact b-1 above and b (or the wall) below.
-    below = np.column_stack([excess[:, 1:], wall_excess])
+    # Contact c joins body c and c+1: bead b has contact b-1 above and b (or the wall) below;
+    # the wall contact counts twice its half, i.e. wholly, for the bottom section.
+    below = np.column_stack([excess[:, 1:], 2.0 * wall_excess])
     for span in model.sections:
         beads = slice(span.first_bead, span.last_bead + 1)
         inner = excess[:, span.first_bead:span.last_bead].sum(axis=1)

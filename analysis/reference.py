@@ -8,6 +8,7 @@ The whole time loop runs in one numba-compiled function (cached on disk): no Pyt
 """
 
 import time
+from functools import cache
 
 import numpy as np
 from numba import njit
@@ -68,6 +69,15 @@ def _integrate(z, v, mass, radius, k, has_wall, k_wall, has_body_force, body_for
         out_z[s], out_v[s], out_fc[s], out_fw[s] = z, v, fc, wall
 
 
+@cache
+def _load_kernel() -> None:
+    """Call the kernel once on a 2-body problem of the same types, so numba loads (or
+    compiles) it before the timed run: wall_clock_s then measures the integration alone."""
+    two, one = np.ones(2), np.ones(1)
+    _integrate(two.copy(), two.copy(), two, two, one, False, 0.0, False, two, 1e-9, 1, 1,
+               np.empty((1, 2)), np.empty((1, 2)), np.empty((1, 1)), np.empty(1))
+
+
 def simulate(model: ChainModel) -> Trajectory:
     """Integrate the model over its scene's run; samples every output interval."""
     run = model.scene.run
@@ -81,6 +91,7 @@ def simulate(model: ChainModel) -> Trajectory:
             model.contact_stiffness, wall is not None, wall.stiffness if wall else 0.0,
             body_force is not None, body_force if body_force is not None else np.zeros(n),
             run.timestep, n_samples, run.steps_per_output, out_z, out_v, out_fc, out_fw)
+    _load_kernel()
     start = time.perf_counter()
     _integrate(*args)
     elapsed = time.perf_counter() - start

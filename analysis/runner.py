@@ -24,11 +24,10 @@ def run_engine(model: chain_model.ChainModel, engine: str, workdir: Path) -> Tra
     raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
 
 
-def write_signals(scene: Scene, traj: Trajectory, out: Path) -> dict:
+def write_signals(model: chain_model.ChainModel, traj: Trajectory, out: Path) -> dict:
     """Write out/signals.csv and out/summary.json from a trajectory; return the summary."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    model = chain_model.build(scene)
     table = observables.signals(model, traj)
     summary = observables.summary(model, traj, table)
     atomic_write(out / "signals.csv",
@@ -44,8 +43,9 @@ def save_trajectory(traj: Trajectory, path: Path) -> None:
 def simulate_to(scene: Scene, engine: str, out: Path) -> dict:
     """Simulate the scene; write out/trajectory.npz, out/signals.csv and out/summary.json
     (and, for LAMMPS, its input, data, log and dumps in out/run/)."""
+    model = chain_model.build(scene)  # before any output exists: a bad scene leaves nothing
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    traj = run_engine(chain_model.build(scene), engine, out / "run")
+    traj = run_engine(model, engine, out / "run")
     save_trajectory(traj, out / "trajectory.npz")
-    return write_signals(scene, traj, out)
+    return write_signals(model, traj, out)

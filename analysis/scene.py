@@ -117,6 +117,9 @@ def load(path, materials_path=DEFAULT_MATERIALS) -> Scene:
     """Read, validate and freeze a scene file."""
     path = Path(path)
     data = load_validated(path, "scene.schema.json")
+    if data["name"] != path.stem:
+        raise InputError(path, "name", f"'{data['name']}' differs from the file name '{path.stem}'",
+                         "name the file <name>.yaml (the pipeline knows scenes by file name)")
     materials = load_materials(materials_path)
     diameter = data["bead_diameter"]
     volume = math.pi * diameter**3 / 6.0

@@ -33,7 +33,8 @@ def make_scene(tmp_path):
                 data.pop(key, None)
             else:
                 data[key] = value
-        path = tmp_path / f"scene_{next(counter)}.yaml"
+        data["name"] = f"scene_{next(counter)}"
+        path = tmp_path / f"{data['name']}.yaml"
         path.write_text(yaml.safe_dump(data))
         return scenes.load(path)
 

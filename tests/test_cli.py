@@ -38,7 +38,7 @@ def test_simulate_writes_signals_and_summary(tmp_path):
 
 
 def _write(tmp_path, data):
-    path = tmp_path / "bad.yaml"
+    path = tmp_path / "test_chain.yaml"  # the file stem must be the scene's name
     path.write_text(yaml.safe_dump(data))
     return path
 
@@ -51,6 +51,9 @@ def _write(tmp_path, data):
      "run.output_interval", "whole number"),
     ({"striker": {"material": "al2o3", "mass": 1e-3}}, "striker", "exactly one"),
     ({"bead_diameter": -1.0}, "bead_diameter", "minimum"),
+    ({"name": "other"}, "name", "differs from the file name"),
+    ({"added_force": {"beads": [1], "force": -50.0}, "wall": {"material": "steel316"},
+      "gravity": 9.81}, "added_force.force", "tension"),
 ])
 def test_bad_scene_exits_2_with_one_line(tmp_path, change, key, words):
     path = _write(tmp_path, {**BASE, **change})
