@@ -16,6 +16,11 @@ $(STAMP): envs/requirements.txt
 
 reproduce: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" snakemake --cores $(CORES)
+	$(MAKE) --no-print-directory results/report.html
+
+# snakemake's HTML report with the figures, remade only when the pipeline changed the report
+results/report.html: results/report.md
+	PATH="$(abspath $(BIN)):$$PATH" snakemake --report $@
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

@@ -1,16 +1,22 @@
-"""Benchmark: time per integration step of the reference integrator on the 33-body paper chain.
+"""Benchmark: time per integration step on the 33-body paper chain.
 
-Prints ns per step for the double container (32 beads + striker, gravity, wall, magnet).
+Prints ns per step of the reference integrator for the double container (32 beads +
+striker, gravity, wall, magnet), over repeated runs, and for comparison LAMMPS' loop time
+per step on the same chain (its dumps every 50 steps included).
 Run: make benchmark  (or .venv/bin/python benchmarks/reference_step.py)."""
 
 import statistics
 import sys
+import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from analysis import (
+    lammps,  # noqa: E402
+    reference,  # noqa: E402
+)
 from analysis import model as chain_model  # noqa: E402
-from analysis import reference  # noqa: E402
 from analysis import scene as scenes  # noqa: E402
 from analysis.inputs import REPO  # noqa: E402
 
@@ -26,6 +32,12 @@ def main(repeats: int = 7) -> None:
     print(f"reference integrator, {model.n_bodies} bodies, {traj.steps} steps x {repeats} runs: "
           f"median {statistics.median(per_step):.1f} ns/step "
           f"(min {min(per_step):.1f}, max {max(per_step):.1f})")
+    with tempfile.TemporaryDirectory() as workdir:
+        lammps.render(model, workdir)
+        lammps.run(workdir)
+        loop = lammps.loop_time(Path(workdir) / lammps.LOG_FILE)
+    print(f"LAMMPS, same chain and steps: {loop / traj.steps * 1e9:.0f} ns/step (loop time, dumps "
+          f"included)")
 
 
 if __name__ == "__main__":
