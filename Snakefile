@@ -213,6 +213,7 @@ rule scene_figures:
         trajectories=expand(
             "results/{{scene}}/{engine}/trajectory.npz", engine=["reference", "lammps"]
         ),
+        comparison="results/{scene}/comparison.json",
         code=code("figures"),
     output:
         forces=report("results/{scene}/figures/forces.png", category="Scenes", subcategory="{scene}"),
@@ -229,7 +230,7 @@ rule scene_figures:
         ENV
     shell:
         "python -m analysis scene-figures {input.scene} --results results --out-dir {params.out}"
-        " > {log} 2>&1"
+        " --comparison {input.comparison} > {log} 2>&1"
 
 
 rule summary_figures:

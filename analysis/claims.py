@@ -124,6 +124,11 @@ def pair(measure_a, measure_b):
     return lambda r, e: measure_a(r, e) + measure_b(r, e)
 
 
+def on_both(scene_a, scene_b, column, metric):
+    """The same metric of the same signal in two scenes: (value in a, value in b)."""
+    return pair(on_signal(scene_a, column, metric), on_signal(scene_b, column, metric))
+
+
 # ---- the claims ---------------------------------------------------------------------------
 
 S, X = "_solitary", "_shock"
@@ -187,8 +192,7 @@ def _claims() -> list[Claim]:
                         "solitary fraction trapped", "shock leaves a comparable fraction trapped")),
         Claim("shock_rise", "Double container drastically lengthens the wall's ramp (rise) time "
               "under shock", "", "", (U + X, DC + X),
-              pair(on_signal(DC + X, "wall_N", metrics.rise_time),
-                   on_signal(U + X, "wall_N", metrics.rise_time)),
+              on_both(DC + X, U + X, "wall_N", metrics.rise_time),
               lambda v: f"double {v[0] * us:.0f} us, uniform {v[1] * us:.0f} us",
               direction(lambda v: v[0] > 3 * v[1], "over 3x longer", "not 3x longer")),
         Claim("alternating_worse", "The alternating chain protects the wall worse than the double "
@@ -199,33 +203,28 @@ def _claims() -> list[Claim]:
                         "the alternating chain gives the lower wall peak")),
         Claim("alternating_no_reflections", "The alternating chain responds as a homogenised "
               "chain without reflected pulses (pulses at the top sensor, solitary)", "", "",
-              (AL + S, DC + S), pair(on_signal(AL + S, "top_N", metrics.pulse_count),
-                                     on_signal(DC + S, "top_N", metrics.pulse_count)),
+              (AL + S, DC + S), on_both(AL + S, DC + S, "top_N", metrics.pulse_count),
               lambda v: f"alternating {v[0]:.0f}, double {v[1]:.0f}",
               direction(lambda v: v[0] < v[1], "fewer pulses at the top sensor",
                         "as many reflected pulses or more")),
         Claim("precompression_impulse", "Precompression (2.38 N) reduces the force impulse on the "
               "wall (double container, solitary)", "", "", (PC + S, DC + S),
-              pair(on_signal(PC + S, "wall_N", metrics.impulse),
-                   on_signal(DC + S, "wall_N", metrics.impulse)),
+              on_both(PC + S, DC + S, "wall_N", metrics.impulse),
               lambda v: f"{v[0] * 1e3:.3f} vs {v[1] * 1e3:.3f} mN s",
               direction(lambda v: v[0] < v[1], "smaller impulse with precompression",
                         "no smaller impulse")),
         Claim("precompression_pulses", "Precompression splits the wall signal into more separate "
               "pulses", "", "", (PC + S, DC + S),
-              pair(on_signal(PC + S, "wall_N", metrics.pulse_count),
-                   on_signal(DC + S, "wall_N", metrics.pulse_count)),
+              on_both(PC + S, DC + S, "wall_N", metrics.pulse_count),
               lambda v: f"{v[0]:.0f} vs {v[1]:.0f} pulses",
               direction(lambda v: v[0] > v[1], "more pulses", "not more pulses")),
         Claim("precompression_speed", "Precompression speeds up the signal (arrival at the wall)",
-              "", "", (PC + S, DC + S), pair(on_signal(PC + S, "wall_N", metrics.arrival_time),
-                                             on_signal(DC + S, "wall_N", metrics.arrival_time)),
+              "", "", (PC + S, DC + S), on_both(PC + S, DC + S, "wall_N", metrics.arrival_time),
               lambda v: f"{v[0] * us:.0f} vs {v[1] * us:.0f} us",
               direction(lambda v: v[0] < v[1], "earlier arrival", "no earlier arrival")),
         Claim("precompression_reflections", "Precompression creates multiple reflected pulses at "
               "the top sensor", "", "", (PC + S, DC + S),
-              pair(on_signal(PC + S, "top_N", metrics.pulse_count),
-                   on_signal(DC + S, "top_N", metrics.pulse_count)),
+              on_both(PC + S, DC + S, "top_N", metrics.pulse_count),
               lambda v: f"{v[0]:.0f} vs {v[1]:.0f} pulses",
               direction(lambda v: v[0] > v[1], "more pulses", "not more pulses")),
         Claim("precompression_peak", "Precompression reduces the wall force (wall peak)", "", "",

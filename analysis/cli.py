@@ -77,7 +77,11 @@ def _scene_figures(args) -> int:
     results = Results(args.results, scenes_dir=Path(args.scene).parent)
     name = Path(args.scene).stem
     out = Path(args.out_dir)
-    figures.force_stack(results, name, out / "forces")
+    horizon = None
+    if args.comparison:
+        comparison = json.loads(Path(args.comparison).read_text())
+        horizon = comparison["predictability_horizon_s"] if comparison["chaotic"] else None
+    figures.force_stack(results, name, out / "forces", horizon)
     figures.space_time(results, name, out / "space_time")
     return 0
 
@@ -149,6 +153,7 @@ def parser() -> argparse.ArgumentParser:
     fig = command("scene-figures", _scene_figures, "force stack and space-time map of a scene")
     fig.add_argument("--results", default="results")
     fig.add_argument("--out-dir", required=True)
+    fig.add_argument("--comparison", help="comparison.json: marks a chaotic scene's horizon")
     summ = command("summary-figures", _summary_figures, "figures across scenes", scene=False)
     summ.add_argument("--results", default="results")
     summ.add_argument("--out-dir", required=True)

@@ -30,9 +30,9 @@ def save(fig, base: Path) -> list[Path]:
     return paths
 
 
-def force_stack(results: Results, scene: str, base: Path):
+def force_stack(results: Results, scene: str, base: Path, horizon: float | None = None):
     """Dynamic force at every sensor (top to bottom) and at the wall, stacked with an offset,
-    both codes overlaid."""
+    both codes overlaid; a chaotic scene's predictability horizon (s) is marked."""
     model = results.model(scene)
     columns = [(f"{name}_N", f"{name} (bead {bead}, {model.material[bead]})")
                for name, bead in sorted(model.scene.sensors.items(), key=lambda kv: kv[1])]
@@ -49,6 +49,10 @@ def force_stack(results: Results, scene: str, base: Path):
                     **{**ENGINE_STYLE[engine], "label": ENGINE_STYLE[engine]["label"] if i == 0
                        else None})
         ax.text(1.01, offset, label, transform=ax.get_yaxis_transform(), va="bottom", fontsize=8)
+    if horizon is not None:
+        ax.axvline(horizon * US, color="C3", lw=0.8, ls=":")
+        ax.text(horizon * US, 1.0, " predictability horizon", color="C3", fontsize=7,
+                transform=ax.get_xaxis_transform(), va="top")
     ax.set_xlabel("time (us)")
     ax.set_ylabel(f"force above static (N), curves offset by {step:.3g} N")
     ax.set_title(f"{scene}: sensor and wall forces")
