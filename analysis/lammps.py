@@ -31,7 +31,7 @@ def _effect_context(effect, model: ChainModel) -> dict:
     if effect.kind == "wall":
         return {"template": effect.template, "material": effect.material,
                 "atom_id": model.n_bodies, "stiffness": effect.stiffness,
-                "modulus": _modulus_for(effect.stiffness, model.radius[-1])}
+                "modulus": _modulus_for(effect.stiffness, effect.reduced_radius)}
     if effect.template.endswith("added_force.lmp.j2"):
         return {"template": effect.template, "force": effect.force,
                 "atom_ids": [b + 1 for b in effect.bodies]}

@@ -56,7 +56,7 @@ class ChainModel:
 
     @property
     def wall(self) -> Wall | None:
-        return next((e for e in self.effects if e.kind == "wall"), None)
+        return _wall_of(self.effects)
 
     def body_force(self) -> np.ndarray | None:
         """Sum of the constant forces of the active body-force effects (N, +z), None if none."""
@@ -131,7 +131,7 @@ def build(scene: Scene) -> ChainModel:
     stiffness = hertz.stiffness(e_star, r_star)
 
     effects = _effects(scene, (beads[-1].material, bead_radius))
-    wall = next((e for e in effects if e.kind == "wall"), None)
+    wall = _wall_of(effects)
     static, wall_force = _static_loads(scene, _total_body_force(effects, mass), wall)
     position = _rest_positions(radius, stiffness, static, wall, wall_force)
     velocity = np.zeros_like(mass)
@@ -141,6 +141,10 @@ def build(scene: Scene) -> ChainModel:
                       effects=effects, position=position, velocity=velocity,
                       static_contact_force=static, static_wall_force=wall_force,
                       sections=_sections(scene))
+
+
+def _wall_of(effects) -> Wall | None:
+    return next((e for e in effects if e.kind == "wall"), None)
 
 
 def _total_body_force(effects, mass: np.ndarray) -> np.ndarray | None:

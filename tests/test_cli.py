@@ -69,3 +69,22 @@ def test_bad_scene_exits_2_with_one_line(tmp_path, change, key, words):
 def test_missing_scene_file(tmp_path):
     result = run_cli("simulate", tmp_path / "nope.yaml", "--out", tmp_path / "o")
     assert result.returncode == 2 and "cannot read" in result.stderr
+
+
+def test_timestep_override_that_does_not_divide_the_output_interval(tmp_path):
+    scene = REPO / "inputs/scenes/uniform_steel_solitary.yaml"
+    result = run_cli("simulate", scene, "--out", tmp_path / "o", "--timestep", "3e-8")
+    assert result.returncode == 2
+    assert "--timestep" in result.stderr and "fix:" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_lammps_engine_from_the_command_line(tmp_path):
+    scene = REPO / "inputs/scenes/double_container_solitary.yaml"
+    out = tmp_path / "out"
+    result = run_cli("simulate", scene, "--engine", "lammps", "--out", out, "--duration", "5e-5")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["engine"] == "lammps" and summary["steps"] == 5000
+    assert (out / "run/in.lammps").exists() and (out / "run/log.lammps").exists()
+    assert len(pd.read_csv(out / "signals.csv")) == 101  # 5e-5 / 5e-7 + 1 samples
