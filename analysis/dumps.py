@@ -20,7 +20,8 @@ from analysis.errors import EngineError
 from analysis.model import ChainModel
 from analysis.trajectory import Trajectory
 
-WALL_COLUMN = "f_wall[4]"
+WALL_FIX = "wall"                 # ID of the fix wall/gran in the rendered input
+WALL_COLUMN = f"f_{WALL_FIX}[4]"  # its contacts array, column 4: fz on the bead
 
 
 def read_atoms(path, n_bodies: int, has_wall: bool):

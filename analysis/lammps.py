@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from analysis import dumps, templating
+from analysis.effects import AddedForce, Wall
 from analysis.errors import EngineError
 from analysis.model import ChainModel
 from analysis.trajectory import Trajectory
@@ -28,14 +29,15 @@ def _modulus_for(stiffness: float, reduced_radius: float) -> float:
 
 
 def _effect_context(effect, model: ChainModel) -> dict:
-    if effect.kind == "wall":
-        return {"template": effect.template, "material": effect.material,
-                "atom_id": model.n_bodies, "stiffness": effect.stiffness,
-                "modulus": _modulus_for(effect.stiffness, effect.reduced_radius)}
-    if effect.template.endswith("added_force.lmp.j2"):
-        return {"template": effect.template, "force": effect.force,
-                "atom_ids": [b + 1 for b in effect.bodies]}
-    return {"template": effect.template, "acceleration": effect.acceleration}
+    """What an effect's block (templates/effects/) needs: the effect's own fields, plus the
+    LAMMPS atom ids (body index + 1) and, for the wall, the modulus that reproduces its k."""
+    context = {"template": effect.template, **effect.__dict__}
+    if isinstance(effect, Wall):
+        context.update(atom_id=model.n_bodies,
+                       modulus=_modulus_for(effect.stiffness, effect.reduced_radius))
+    elif isinstance(effect, AddedForce):
+        context.update(atom_ids=[b + 1 for b in effect.bodies])
+    return context
 
 
 def context(model: ChainModel) -> dict:
@@ -60,13 +62,13 @@ def context(model: ChainModel) -> dict:
     return {
         "template": "chain.lmp.j2", "scene_name": scene.name, "scene_path": scene.path,
         "description": " ".join(scene.description.split()) or "(no description)",
-        "data_file": DATA_FILE, "n_bodies": model.n_bodies,
+        "data_file": DATA_FILE,
         "default_modulus": max(c["modulus"] for c in contacts),
         "contacts": contacts, "skin": 0.1 * width,
         "timestep": run.timestep, "steps": run.steps, "dump_every": run.steps_per_output,
         "time_scale": model.shortest_time_scale(),
         "effects": [_effect_context(e, model) for e in model.effects],
-        "wall_fix": "wall" if wall is not None else "",
+        "wall_fix": dumps.WALL_FIX if wall is not None else "",
         "atoms_dump": ATOMS_DUMP, "contacts_dump": CONTACTS_DUMP,
         "box": {"xlo": -width, "xhi": width, "ylo": -width, "yhi": width,
                 "zlo": min(0.0, model.position.min()) - width,
