@@ -44,16 +44,18 @@ def read_atoms(path, n_bodies: int, has_wall: bool):
 
 def read_contacts(path) -> pd.DataFrame:
     """Long table (step, atom_1, atom_2, force_N) of a 'dump local' file."""
-    rows, step, lines = [], None, iter(open(path))
-    for line in lines:
-        if line.startswith("ITEM: TIMESTEP"):
-            step = int(next(lines))
-        elif line.startswith("ITEM: NUMBER OF ENTRIES"):
-            count = int(next(lines))
-        elif line.startswith("ITEM: ENTRIES"):
-            for _ in range(count):
-                a, b, force = next(lines).split()
-                rows.append((step, int(a), int(b), float(force)))
+    rows, step, count = [], None, 0
+    with open(path) as fh:
+        lines = iter(fh)
+        for line in lines:
+            if line.startswith("ITEM: TIMESTEP"):
+                step = int(next(lines))
+            elif line.startswith("ITEM: NUMBER OF ENTRIES"):
+                count = int(next(lines))
+            elif line.startswith("ITEM: ENTRIES"):
+                for _ in range(count):
+                    a, b, force = next(lines).split()
+                    rows.append((step, int(a), int(b), float(force)))
     return pd.DataFrame(rows, columns=["step", "atom_1", "atom_2", "force_N"])
 
 

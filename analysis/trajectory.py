@@ -21,7 +21,7 @@ class Trajectory:
     wall_force_N: np.ndarray      # (n_samples,)
     timestep_s: float
     steps: int
-    wall_clock_s: float           # time spent integrating (engine start-up included for LAMMPS)
+    wall_clock_s: float           # s integrating: the compiled loop (reference), Loop time (LAMMPS)
 
     def save(self, path) -> None:
         with open(path, "wb") as fh:  # a file object: numpy would append .npz to a bare name
