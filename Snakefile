@@ -8,6 +8,7 @@ from pathlib import Path
 
 from analysis.errors import InputError
 from analysis.inputs import validate
+from analysis.trajectory import ENGINES as TRAJECTORY_ENGINES
 
 
 configfile: "inputs/pipeline.yaml"
@@ -52,6 +53,7 @@ TEMPLATES = sorted(str(p) for p in Path("templates").rglob("*.lmp.j2")) + [
     "templates/chain.data.j2"
 ]
 ENV = "envs/pipeline.yaml"
+ENGINES = list(TRAJECTORY_ENGINES)
 
 
 def code(*modules):
@@ -209,9 +211,9 @@ rule compare:
 rule scene_figures:
     input:
         scene="inputs/scenes/{scene}.yaml",
-        signals=expand("results/{{scene}}/{engine}/signals.csv", engine=["reference", "lammps"]),
+        signals=expand("results/{{scene}}/{engine}/signals.csv", engine=ENGINES),
         trajectories=expand(
-            "results/{{scene}}/{engine}/trajectory.npz", engine=["reference", "lammps"]
+            "results/{{scene}}/{engine}/trajectory.npz", engine=ENGINES
         ),
         comparison="results/{scene}/comparison.json",
         code=code("figures"),
@@ -238,7 +240,7 @@ rule summary_figures:
         signals=expand(
             "results/{scene}/{engine}/signals.csv",
             scene=SUMMARY_SCENES,
-            engine=["reference", "lammps"],
+            engine=ENGINES,
         ),
         code=code("figures", "claims"),
     output:
@@ -258,7 +260,7 @@ rule report:
     input:
         comparisons=expand("results/{scene}/comparison.json", scene=SCENES),
         trajectories=expand(
-            "results/{scene}/{engine}/trajectory.npz", scene=SCENES, engine=["reference", "lammps"]
+            "results/{scene}/{engine}/trajectory.npz", scene=SCENES, engine=ENGINES
         ),
         figures=SUMMARY_FIGURES + SCENE_FIGURES,
         code=code("report", "claims", "metrics") + ["templates/report.md.j2"],

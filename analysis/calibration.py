@@ -5,13 +5,12 @@ from dataclasses import replace
 
 from analysis import model as chain_model
 from analysis import observables, reference
-from analysis.scene import EARTH_GRAVITY, Scene
+from analysis.scene import Scene, impact_speed
 
 
 def wall_peak_at(scene: Scene, drop_height: float) -> float:
-    g = scene.gravity or EARTH_GRAVITY
     striker = replace(scene.striker, drop_height=drop_height,
-                      velocity=math.sqrt(2.0 * g * drop_height))
+                      velocity=impact_speed(drop_height, scene.gravity))
     model = chain_model.build(replace(scene, striker=striker))
     traj = reference.simulate(model)
     return observables.wall_peak(observables.signals(model, traj))[0]

@@ -13,8 +13,8 @@ import numpy as np
 
 from analysis import hertz, metrics, observables
 from analysis.results import Results
+from analysis.trajectory import ENGINES
 
-ENGINES = ("reference", "lammps")
 D = 4.76e-3  # bead diameter (m) of every paper scene
 
 
@@ -52,10 +52,6 @@ def direction(holds: Callable[[tuple], bool], yes: str, no: str):
 
 def _t(r, scene, engine):
     return r.signals(scene, engine)["time_s"].to_numpy()
-
-
-def _wall(r, scene, engine):
-    return r.signals(scene, engine)["wall_N"].to_numpy()
 
 
 def wall_peak(scene):

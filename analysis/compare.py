@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from analysis import metrics
+from analysis import metrics, observables
 from analysis.files import write_json
 
 PEAK_TOLERANCE = 0.005  # the wall peaks of the two codes must differ by less than 0.5 %
@@ -45,12 +45,11 @@ def predictability_horizon(reference: pd.DataFrame, perturbed: pd.DataFrame) -> 
         departed = np.flatnonzero(np.abs(a - b) > DEPARTURE * scale) if scale > 0 else []
         if len(departed):
             first = min(first, int(departed[0]))
-    return float(t[first - 1]) if first < t.size else float(t[-1])
+    return float(t[max(first - 1, 0)]) if first < t.size else float(t[-1])
 
 
 def _wall_peak(table: pd.DataFrame, until: float) -> float:
-    within = table[table["time_s"] <= until]
-    return float(metrics.dynamic(within["wall_N"].to_numpy()).max())
+    return observables.wall_peak(table[table["time_s"] <= until])[0]
 
 
 def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFrame,

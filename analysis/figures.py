@@ -13,6 +13,7 @@ from matplotlib.colors import PowerNorm  # noqa: E402
 from analysis import claims, metrics  # noqa: E402
 from analysis.files import atomic_write  # noqa: E402
 from analysis.results import Results  # noqa: E402
+from analysis.trajectory import ENGINES  # noqa: E402
 
 US = 1e6  # s -> us
 plt.rcParams.update({"font.size": 9, "axes.titlesize": 10, "figure.dpi": 150,
@@ -38,7 +39,7 @@ def force_stack(results: Results, scene: str, base: Path, horizon: float | None 
                for name, bead in sorted(model.scene.sensors.items(), key=lambda kv: kv[1])]
     columns.append(("wall_N", "wall"))
     # LAMMPS first, so the thin dashed reference is drawn over it and both stay visible.
-    tables = {e: results.signals(scene, e) for e in reversed(claims.ENGINES)}
+    tables = {e: results.signals(scene, e) for e in reversed(ENGINES)}
     span = max(metrics.dynamic(tables["reference"][c].to_numpy()).max() for c, _ in columns)
     step = 1.1 * span
     fig, ax = plt.subplots(figsize=(6.5, 1.2 + 1.0 * len(columns)))
@@ -91,7 +92,7 @@ def soft_energy(results: Results, base: Path):
     fig, axes = plt.subplots(1, 2, figsize=(7.5, 3.0), sharey=True)
     for scene in SOFT_ENERGY_SCENES:
         ax = axes[0 if scene.endswith("solitary") else 1]
-        for engine in reversed(claims.ENGINES):
+        for engine in reversed(ENGINES):
             t = results.signals(scene, engine)["time_s"] * US
             style = ENGINE_STYLE[engine]
             ax.plot(t, claims.soft_energy(results, scene, engine),

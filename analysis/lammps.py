@@ -13,7 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from analysis import dumps, templating
+from analysis import dumps, hertz, templating
 from analysis.effects import AddedForce, Wall
 from analysis.errors import EngineError
 from analysis.model import ChainModel
@@ -46,7 +46,7 @@ def context(model: ChainModel) -> dict:
     names = ["striker"] + [f"bead {b}" for b in range(1, model.n_bodies)]
     contacts = []
     for c, k in enumerate(model.contact_stiffness):
-        r_lammps = r[c] * r[c + 1] / (r[c] + r[c + 1])
+        r_lammps = hertz.reduced_radius(r[c], r[c + 1])  # what LAMMPS takes from the radii
         contacts.append({"i": c + 1, "j": c + 2, "stiffness": k,
                          "reduced_radius": r_lammps, "modulus": _modulus_for(k, r_lammps),
                          "label": f"{names[c]} ({model.material[c]}) - {names[c + 1]} "

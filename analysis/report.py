@@ -1,7 +1,6 @@
 """The report: results/report.md, from the claims, the cross-code comparisons and the figures."""
 
 import inspect
-import json
 from pathlib import Path
 
 from analysis import claims, compare, metrics
@@ -26,20 +25,18 @@ def write(results_root: Path, scenes: list[str], figures: list[Path], out: Path,
     """Write the report markdown to out and the claims table beside it (claims.json)."""
     out = Path(out)
     results = Results(results_root, scenes_dir)
-    comparisons = [json.loads((Path(results_root) / s / "comparison.json").read_text())
-                   for s in scenes]
+    comparisons = [results.comparison(s) for s in scenes]
     horizons = {c["scene"]: c["predictability_horizon_s"] for c in comparisons if c["chaotic"]}
     rows = claims.evaluate(results, set(scenes), horizons)
     calibrated = "uniform_steel_solitary" if "uniform_steel_solitary" in scenes else scenes[0]
-    striker = results.summary(calibrated, "reference")
-    first = results.model(calibrated).scene.striker
+    striker = results.model(calibrated).scene.striker
     context = {
         "claims": rows, "comparisons": comparisons, "tolerance": compare.PEAK_TOLERANCE,
         "methods": [{"name": n, "text": _method_text(m)} for n, m in METHODS],
         "figures": [{"title": Path(f).stem.replace("_", " "),
                      "path": str(Path(f).relative_to(out.parent))} for f in figures],
-        "striker": {"drop_height_m": first.drop_height or 0.0,
-                    "velocity_m_s": striker["striker_velocity_m_s"]},
+        "striker": {"drop_height_m": striker.drop_height or 0.0,
+                    "velocity_m_s": striker.velocity},
     }
     write_json(out.with_name("claims.json"), rows)
     write_text(out, render("report.md.j2", context))

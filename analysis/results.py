@@ -43,5 +43,5 @@ class Results:
         return pd.read_csv(run_dir(self.root, scene, engine) / "signals.csv")
 
     @cache  # noqa: B019
-    def summary(self, scene: str, engine: str) -> dict:
-        return json.loads((run_dir(self.root, scene, engine) / "summary.json").read_text())
+    def comparison(self, scene: str) -> dict:
+        return json.loads((self.root / scene / "comparison.json").read_text())

@@ -9,9 +9,7 @@ from analysis import model as chain_model
 from analysis import observables, reference
 from analysis.files import atomic_write, write_json
 from analysis.scene import Scene
-from analysis.trajectory import Trajectory
-
-ENGINES = ("reference", "lammps")
+from analysis.trajectory import ENGINES, Trajectory
 
 
 def run_engine(model: chain_model.ChainModel, engine: str, workdir: Path) -> Trajectory:

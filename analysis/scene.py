@@ -82,6 +82,11 @@ class Scene:
         return replace(self, run=run)
 
 
+def impact_speed(drop_height: float, gravity: float | None) -> float:
+    """sqrt(2 g h) (m/s); Earth's gravity when the scene has none (see EARTH_GRAVITY)."""
+    return math.sqrt(2.0 * (gravity or EARTH_GRAVITY) * drop_height)
+
+
 def with_striker_speed_scaled(scene: Scene, factor: float) -> Scene:
     """The same scene with the striker's impact speed multiplied by factor (a perturbation)."""
     return replace(scene, striker=replace(scene.striker, velocity=scene.striker.velocity * factor))
@@ -138,7 +143,7 @@ def load(path, materials_path=DEFAULT_MATERIALS) -> Scene:
                          "keep drop_height (m) or velocity (m/s), not both or neither")
     gravity = data.get("gravity")
     if has_height:
-        velocity = math.sqrt(2.0 * (gravity or EARTH_GRAVITY) * striker_data["drop_height"])
+        velocity = impact_speed(striker_data["drop_height"], gravity)
     else:
         velocity = striker_data["velocity"]
     striker = Striker(material=_material(materials, striker_data["material"], path,

@@ -4,6 +4,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+ENGINES = ("reference", "lammps")  # the codes that produce a Trajectory
+
 
 @dataclass(frozen=True, eq=False)
 class Trajectory:
