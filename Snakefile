@@ -1,19 +1,27 @@
 # The reproduction pipeline of Daraio et al., PRL 96, 058002 (2006): every scene in LAMMPS and
 # in the reference integrator, compared, plotted and reported against the paper's claims.
 # Run from the repository root: `make reproduce` (or `snakemake --cores 2` inside .venv).
-# Only wiring lives here; every step is a command of the analysis package.
+# Only wiring lives here: every step is a function of analysis.pipeline.steps run through
+# `python -m analysis <step>`, file names come from analysis.paths, and each rule's code
+# inputs are the files its step imports (analysis.pipeline.dependencies), so editing a
+# module reruns exactly the rules that use it.
 
 import sys
 from pathlib import Path
 
+from analysis import paths
+from analysis.engines.trajectory import ENGINES
 from analysis.errors import InputError
-from analysis.inputs import validate
-from analysis.trajectory import ENGINES as TRAJECTORY_ENGINES
+from analysis.measure.compare import PERTURBATION
+from analysis.paper.figures import SUMMARY_FIGURES
+from analysis.pipeline.dependencies import step_files
+from analysis.setup.schema import validate
 
 
 configfile: "inputs/pipeline.yaml"
 
 
+R = "results"  # the results root (also spelled in the shell commands, as Snakemake's lint asks)
 ALL_SCENES = sorted(p.stem for p in Path("inputs/scenes").glob("*.yaml"))
 try:
     validate(config, "pipeline.schema.json", "inputs/pipeline.yaml")
@@ -29,62 +37,43 @@ try:
 except InputError as error:
     sys.exit(f"error: {error}")
 
-# Figures across scenes need these scenes; they are made only when all are selected.
-SUMMARY_SCENES = [
-    "uniform_steel_solitary",
-    "single_container_solitary",
-    "double_container_solitary",
-    "double_container_precompressed_solitary",
-    "single_container_shock",
-    "double_container_shock",
+# A figure across scenes is made when all the scenes it needs are selected.
+SUMMARY_PNGS = [
+    str(paths.summary_figure(R, name, "png"))
+    for name, needs in SUMMARY_FIGURES.items()
+    if set(needs) <= set(SCENES)
 ]
-SUMMARY_FIGURES = (
-    expand("results/figures/{name}.{ext}", name=["soft_energy", "wall_forces"], ext=["png", "pdf"])
-    if set(SUMMARY_SCENES) <= set(SCENES)
-    else []
-)
-SCENE_FIGURES = expand(
-    "results/{scene}/figures/{name}.{ext}",
-    scene=SCENES,
-    name=["forces", "space_time"],
-    ext=["png", "pdf"],
-)
-TEMPLATES = sorted(str(p) for p in Path("templates").rglob("*.lmp.j2")) + [
-    "templates/chain.data.j2"
+SCENE_PNGS = [
+    str(paths.scene_figure(R, scene, name, "png"))
+    for scene in SCENES
+    for name in ("forces", "space_time")
 ]
 ENV = "envs/pipeline.yaml"
-ENGINES = list(TRAJECTORY_ENGINES)
+SCENE = "inputs/scenes/{scene}.yaml"
 
 
-def code(*modules):
-    """The analysis modules a rule's output depends on: editing one reruns the rule."""
-    return [f"analysis/{m}.py" for m in modules]
-
-
-MODEL = code("scene", "model", "effects", "hertz", "materials", "inputs") + [
-    "inputs/materials.yaml",
-    "inputs/schemas/scene.schema.json",
-]
+def lammps_file(name):
+    return paths.lammps_file(R, "{scene}", name)
 
 
 wildcard_constraints:
     scene=r"[A-Za-z0-9_.-]+",
-    engine="reference|lammps|perturbed",
+    run="|".join(paths.RUNS),
 
 
 rule all:
     input:
-        "results/report.md",
+        paths.report(R),
 
 
 rule integrate_reference:
     input:
-        scene="inputs/scenes/{scene}.yaml",
-        code=MODEL + code("reference", "trajectory"),
+        scene=SCENE,
+        code=step_files("integrate"),
     output:
-        trajectory="results/{scene}/reference/trajectory.npz",
+        trajectory=paths.trajectory(R, "{scene}", "reference"),
     log:
-        "results/logs/{scene}/integrate_reference.log",
+        paths.log(R, "integrate_reference", "{scene}"),
     conda:
         ENV
     shell:
@@ -92,17 +81,17 @@ rule integrate_reference:
 
 
 rule integrate_perturbed:
-    # The reference with the striker's speed scaled by 1 + 1e-12: where it departs from the
-    # unperturbed run, the scene is chaotic and two correct codes may part (analysis.compare).
+    # The reference with the striker's speed scaled by 1 + PERTURBATION: where it departs
+    # from the unperturbed run, the scene is chaotic (analysis.measure.compare).
     input:
-        scene="inputs/scenes/{scene}.yaml",
-        code=MODEL + code("reference", "trajectory"),
+        scene=SCENE,
+        code=step_files("integrate"),
     output:
-        trajectory="results/{scene}/perturbed/trajectory.npz",
+        trajectory=paths.trajectory(R, "{scene}", "perturbed"),
     params:
-        perturbation=1e-12,
+        perturbation=PERTURBATION,
     log:
-        "results/logs/{scene}/integrate_perturbed.log",
+        paths.log(R, "integrate_perturbed", "{scene}"),
     conda:
         ENV
     shell:
@@ -112,16 +101,15 @@ rule integrate_perturbed:
 
 rule render_lammps:
     input:
-        scene="inputs/scenes/{scene}.yaml",
-        templates=TEMPLATES,
-        code=MODEL + code("lammps", "templating"),
+        scene=SCENE,
+        code=step_files("render"),
     output:
-        lmp="results/{scene}/lammps/run/in.lammps",
-        data="results/{scene}/lammps/run/chain.data",
+        lmp=lammps_file(paths.LAMMPS_INPUT),
+        data=lammps_file(paths.LAMMPS_DATA),
     params:
         workdir=subpath(output.lmp, parent=True),
     log:
-        "results/logs/{scene}/render_lammps.log",
+        paths.log(R, "render_lammps", "{scene}"),
     conda:
         ENV
     shell:
@@ -130,16 +118,17 @@ rule render_lammps:
 
 rule run_lammps:
     input:
-        lmp="results/{scene}/lammps/run/in.lammps",
-        data="results/{scene}/lammps/run/chain.data",
+        lmp=lammps_file(paths.LAMMPS_INPUT),
+        data=lammps_file(paths.LAMMPS_DATA),
+        code=step_files("run_lammps"),
     output:
-        atoms="results/{scene}/lammps/run/atoms.dump",
-        contacts="results/{scene}/lammps/run/contacts.dump",
-        lammps_log="results/{scene}/lammps/run/log.lammps",
+        atoms=lammps_file(paths.ATOMS_DUMP),
+        contacts=lammps_file(paths.CONTACTS_DUMP),
+        lammps_log=lammps_file(paths.LAMMPS_LOG),
     params:
         workdir=subpath(input.lmp, parent=True),
     log:
-        "results/logs/{scene}/run_lammps.log",
+        paths.log(R, "run_lammps", "{scene}"),
     conda:
         ENV
     resources:
@@ -150,17 +139,17 @@ rule run_lammps:
 
 rule parse_lammps:
     input:
-        scene="inputs/scenes/{scene}.yaml",
-        atoms="results/{scene}/lammps/run/atoms.dump",
-        contacts="results/{scene}/lammps/run/contacts.dump",
-        lammps_log="results/{scene}/lammps/run/log.lammps",
-        code=MODEL + code("dumps", "trajectory"),
+        scene=SCENE,
+        atoms=lammps_file(paths.ATOMS_DUMP),
+        contacts=lammps_file(paths.CONTACTS_DUMP),
+        lammps_log=lammps_file(paths.LAMMPS_LOG),
+        code=step_files("parse"),
     output:
-        trajectory="results/{scene}/lammps/trajectory.npz",
+        trajectory=paths.trajectory(R, "{scene}", "lammps"),
     params:
         workdir=subpath(input.atoms, parent=True),
     log:
-        "results/logs/{scene}/parse_lammps.log",
+        paths.log(R, "parse_lammps", "{scene}"),
     conda:
         ENV
     shell:
@@ -169,16 +158,16 @@ rule parse_lammps:
 
 rule signals:
     input:
-        scene="inputs/scenes/{scene}.yaml",
-        trajectory="results/{scene}/{engine}/trajectory.npz",
-        code=MODEL + code("observables"),
+        scene=SCENE,
+        trajectory=paths.trajectory(R, "{scene}", "{run}"),
+        code=step_files("signals"),
     output:
-        signals="results/{scene}/{engine}/signals.csv",
-        summary="results/{scene}/{engine}/summary.json",
+        signals=paths.signals(R, "{scene}", "{run}"),
+        summary=paths.summary(R, "{scene}", "{run}"),
     params:
         out=subpath(output.signals, parent=True),
     log:
-        "results/logs/{scene}/signals_{engine}.log",
+        paths.log(R, "signals_{run}", "{scene}"),
     conda:
         ENV
     shell:
@@ -187,20 +176,20 @@ rule signals:
 
 rule compare:
     input:
-        lammps="results/{scene}/lammps/signals.csv",
-        lammps_summary="results/{scene}/lammps/summary.json",
-        reference="results/{scene}/reference/signals.csv",
-        reference_summary="results/{scene}/reference/summary.json",
-        perturbed="results/{scene}/perturbed/signals.csv",
-        code=code("compare", "metrics"),
+        lammps=paths.signals(R, "{scene}", "lammps"),
+        lammps_summary=paths.summary(R, "{scene}", "lammps"),
+        reference=paths.signals(R, "{scene}", "reference"),
+        reference_summary=paths.summary(R, "{scene}", "reference"),
+        perturbed=paths.signals(R, "{scene}", "perturbed"),
+        code=step_files("compare"),
     output:
-        comparison="results/{scene}/comparison.json",
+        comparison=paths.comparison(R, "{scene}"),
     params:
         lammps=subpath(input.lammps, parent=True),
         reference=subpath(input.reference, parent=True),
         perturbed=subpath(input.perturbed, parent=True),
     log:
-        "results/logs/{scene}/compare.log",
+        paths.log(R, "compare", "{scene}"),
     conda:
         ENV
     shell:
@@ -210,24 +199,28 @@ rule compare:
 
 rule scene_figures:
     input:
-        scene="inputs/scenes/{scene}.yaml",
-        signals=expand("results/{{scene}}/{engine}/signals.csv", engine=ENGINES),
-        trajectories=expand(
-            "results/{{scene}}/{engine}/trajectory.npz", engine=ENGINES
-        ),
-        comparison="results/{scene}/comparison.json",
-        code=code("figures"),
+        scene=SCENE,
+        signals=[paths.signals(R, "{scene}", e) for e in ENGINES],
+        trajectories=[paths.trajectory(R, "{scene}", e) for e in ENGINES],
+        comparison=paths.comparison(R, "{scene}"),
+        code=step_files("scene_figures"),
     output:
-        forces=report("results/{scene}/figures/forces.png", category="Scenes", subcategory="{scene}"),
-        forces_pdf="results/{scene}/figures/forces.pdf",
-        space_time=report(
-            "results/{scene}/figures/space_time.png", category="Scenes", subcategory="{scene}"
+        forces=report(
+            paths.scene_figure(R, "{scene}", "forces", "png"),
+            category="Scenes",
+            subcategory="{scene}",
         ),
-        space_time_pdf="results/{scene}/figures/space_time.pdf",
+        forces_pdf=paths.scene_figure(R, "{scene}", "forces", "pdf"),
+        space_time=report(
+            paths.scene_figure(R, "{scene}", "space_time", "png"),
+            category="Scenes",
+            subcategory="{scene}",
+        ),
+        space_time_pdf=paths.scene_figure(R, "{scene}", "space_time", "pdf"),
     params:
         out=subpath(output.forces, parent=True),
     log:
-        "results/logs/{scene}/scene_figures.log",
+        paths.log(R, "scene_figures", "{scene}"),
     conda:
         ENV
     shell:
@@ -237,43 +230,45 @@ rule scene_figures:
 
 rule summary_figures:
     input:
-        signals=expand(
-            "results/{scene}/{engine}/signals.csv",
-            scene=SUMMARY_SCENES,
-            engine=ENGINES,
-        ),
-        code=code("figures", "claims"),
+        signals=lambda w: [
+            paths.signals(R, scene, e)
+            for scene in SUMMARY_FIGURES[w.figure]
+            for e in ENGINES
+        ],
+        code=step_files("summary_figures"),
     output:
-        soft_energy=report("results/figures/soft_energy.png", category="Across scenes"),
-        soft_energy_pdf="results/figures/soft_energy.pdf",
-        wall_forces=report("results/figures/wall_forces.png", category="Across scenes"),
-        wall_forces_pdf="results/figures/wall_forces.pdf",
+        png=report(paths.summary_figure(R, "{figure}", "png"), category="Across scenes"),
+        pdf=paths.summary_figure(R, "{figure}", "pdf"),
+    params:
+        out=subpath(output.png, parent=True),
+    wildcard_constraints:
+        figure="|".join(SUMMARY_FIGURES),
     log:
-        "results/logs/summary_figures.log",
+        paths.log(R, "summary_figures_{figure}"),
     conda:
         ENV
     shell:
-        "python -m analysis summary-figures --results results --out-dir results/figures > {log} 2>&1"
+        "python -m analysis summary-figures {wildcards.figure} --results results"
+        " --out-dir {params.out} > {log} 2>&1"
 
 
 rule report:
     input:
-        comparisons=expand("results/{scene}/comparison.json", scene=SCENES),
-        trajectories=expand(
-            "results/{scene}/{engine}/trajectory.npz", scene=SCENES, engine=ENGINES
-        ),
-        figures=SUMMARY_FIGURES + SCENE_FIGURES,
-        code=code("report", "claims", "metrics") + ["templates/report.md.j2"],
+        comparisons=[paths.comparison(R, scene) for scene in SCENES],
+        trajectories=[
+            paths.trajectory(R, scene, e) for scene in SCENES for e in ENGINES
+        ],
+        figures=SUMMARY_PNGS + SCENE_PNGS,
+        code=step_files("report"),
     output:
-        report=report("results/report.md", category="Report"),
-        claims="results/claims.json",
+        report=report(paths.report(R), category="Report"),
+        claims=paths.claims(R),
     params:
         scenes=SCENES,
-        pngs=[f for f in SUMMARY_FIGURES + SCENE_FIGURES if f.endswith(".png")],
     log:
-        "results/logs/report.log",
+        paths.log(R, "report"),
     conda:
         ENV
     shell:
         "python -m analysis report --results results --scenes {params.scenes}"
-        " --figures {params.pngs} --out {output.report} > {log} 2>&1"
+        " --figures {input.figures} --out {output.report} > {log} 2>&1"

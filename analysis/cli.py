@@ -1,113 +1,72 @@
 """Command line: ``python -m analysis simulate SCENE --engine reference|lammps --out DIR``.
 
-The other commands are the pipeline's steps, one per Snakemake rule. User mistakes (a bad
-scene, a bad option) exit with status 2 and one line naming the file, the key and the fix;
-an engine failure exits with status 1 and the engine's own error text.
+The other commands are the pipeline's steps, one per Snakemake rule, each a function of
+analysis.pipeline.steps. User mistakes (a bad scene, a bad option) exit with status 2 and
+one line naming the file, the key and the fix; an engine failure exits with status 1 and
+the engine's own error text.
 """
 
 import argparse
 import json
+import os
 import sys
-from pathlib import Path
 
-from analysis import model as chain_model
-from analysis import runner
-from analysis import scene as scenes
+from analysis.engines.trajectory import ENGINES
 from analysis.errors import EngineError, InputError
-from analysis.trajectory import Trajectory
+from analysis.pipeline import steps
+
+RECORD_MODULES = "ANALYSIS_RECORD_MODULES"  # folder: each command writes the modules it imported
 
 
-def _scene(args):
-    scene = scenes.load(args.scene)
-    if getattr(args, "timestep", None) or getattr(args, "duration", None):
-        scene = scene.with_run(timestep=args.timestep, duration=args.duration)
-    return scene
+def _run(args) -> dict:
+    return {"timestep": args.timestep, "duration": args.duration}
 
 
-def _simulate(args) -> int:
-    print(json.dumps(runner.simulate_to(_scene(args), args.engine, args.out)))
-    return 0
+def _simulate(args):
+    print(json.dumps(steps.simulate(args.scene, args.engine, args.out, **_run(args))))
 
 
-def _integrate(args) -> int:
-    from analysis import reference
-    scene = _scene(args)
-    if args.perturb:
-        scene = scenes.with_striker_speed_scaled(scene, 1.0 + args.perturb)
-    runner.save_trajectory(reference.simulate(chain_model.build(scene)), args.out)
-    return 0
+def _integrate(args):
+    steps.integrate(args.scene, args.out, perturb=args.perturb, **_run(args))
 
 
-def _render(args) -> int:
-    from analysis import lammps
-    lammps.render(chain_model.build(_scene(args)), args.out)
-    return 0
+def _render(args):
+    steps.render(args.scene, args.out, **_run(args))
 
 
-def _run_lammps(args) -> int:
-    from analysis import lammps
-    lammps.run(args.workdir)
-    return 0
+def _run_lammps(args):
+    steps.run_lammps(args.workdir)
 
 
-def _parse(args) -> int:
-    from analysis import lammps
-    traj = lammps.parse(chain_model.build(_scene(args)), args.workdir)
-    runner.save_trajectory(traj, args.out)
-    return 0
+def _parse(args):
+    steps.parse(args.scene, args.workdir, args.out, **_run(args))
 
 
-def _signals(args) -> int:
-    summary = runner.write_signals(chain_model.build(_scene(args)), Trajectory.load(args.trajectory),
-                                   args.out)
-    print(json.dumps(summary))
-    return 0
+def _signals(args):
+    print(json.dumps(steps.signals(args.scene, args.trajectory, args.out, **_run(args))))
 
 
-def _compare(args) -> int:
-    from analysis import compare
-    result = compare.compare_files(args.lammps, args.reference, args.perturbed, args.out)
+def _compare(args):
+    result = steps.compare(args.lammps, args.reference, args.perturbed, args.out)
     print(json.dumps({k: result[k] for k in ("scene", "wall_peak_N", "wall_peak_agrees")}))
-    return 0
 
 
-def _scene_figures(args) -> int:
-    from analysis import figures
-    from analysis.results import Results
-    results = Results(args.results, scenes_dir=Path(args.scene).parent)
-    name = Path(args.scene).stem
-    out = Path(args.out_dir)
-    horizon = None
-    if args.comparison:
-        comparison = json.loads(Path(args.comparison).read_text())
-        horizon = comparison["predictability_horizon_s"] if comparison["chaotic"] else None
-    figures.force_stack(results, name, out / "forces", horizon)
-    figures.space_time(results, name, out / "space_time")
-    return 0
+def _scene_figures(args):
+    steps.scene_figures(args.scene, args.results, args.out_dir, args.comparison)
 
 
-def _summary_figures(args) -> int:
-    from analysis import figures
-    from analysis.results import Results
-    results = Results(args.results, scenes_dir=args.scenes_dir)
-    figures.soft_energy(results, Path(args.out_dir) / "soft_energy")
-    figures.wall_forces(results, Path(args.out_dir) / "wall_forces")
-    return 0
+def _summary_figures(args):
+    steps.summary_figures(args.figure, args.results, args.out_dir, args.scenes_dir)
 
 
-def _report(args) -> int:
-    from analysis import report
-    report.write(Path(args.results), args.scenes, [Path(f) for f in args.figures], args.out,
-                 scenes_dir=args.scenes_dir)
-    return 0
+def _report(args):
+    steps.report(args.results, args.scenes, args.figures, args.out, args.scenes_dir)
 
 
-def _calibrate(args) -> int:
-    from analysis.calibration import calibrate_drop_height
-    height, peak = calibrate_drop_height(scenes.load(args.scene), args.target_wall_peak)
+def _calibrate(args):
+    height, peak = steps.calibrate(args.scene, args.target_wall_peak)
     print(f"drop_height: {height:.6g}  # m; wall_peak_N = {peak:.4f} (target "
           f"{args.target_wall_peak:g} N, reference engine)")
-    return 0
 
 
 def parser() -> argparse.ArgumentParser:
@@ -126,7 +85,7 @@ def parser() -> argparse.ArgumentParser:
 
     sim = command("simulate", _simulate, "run one scene in one engine, write signals and summary",
                   run_options=True)
-    sim.add_argument("--engine", choices=runner.ENGINES, default="reference")
+    sim.add_argument("--engine", choices=ENGINES, default="reference")
     sim.add_argument("--out", required=True, help="output folder")
 
     integ = command("integrate", _integrate, "reference integrator: scene -> trajectory.npz",
@@ -154,7 +113,8 @@ def parser() -> argparse.ArgumentParser:
     fig.add_argument("--results", default="results")
     fig.add_argument("--out-dir", required=True)
     fig.add_argument("--comparison", help="comparison.json: marks a chaotic scene's horizon")
-    summ = command("summary-figures", _summary_figures, "figures across scenes", scene=False)
+    summ = command("summary-figures", _summary_figures, "one figure across scenes", scene=False)
+    summ.add_argument("figure", help="a key of analysis.paper.figures.SUMMARY_FIGURES")
     summ.add_argument("--results", default="results")
     summ.add_argument("--out-dir", required=True)
     summ.add_argument("--scenes-dir", default="inputs/scenes")
@@ -170,13 +130,27 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+def _record_modules(command: str) -> None:
+    """With ANALYSIS_RECORD_MODULES set, write the project modules this process imported
+    (the pipeline tests compare them with each rule's code inputs)."""
+    folder = os.environ.get(RECORD_MODULES)
+    if folder:
+        os.makedirs(folder, exist_ok=True)
+        loaded = sorted(m for m in sys.modules if m == "analysis" or m.startswith("analysis."))
+        with open(os.path.join(folder, f"{command}-{os.getpid()}.json"), "w") as fh:
+            json.dump({"step": command.replace("-", "_"), "modules": loaded}, fh)
+
+
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
     try:
-        return args.func(args)
+        args.func(args)
+        return 0
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except EngineError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    finally:
+        _record_modules(args.command)

@@ -2,9 +2,7 @@
 
 import jinja2
 
-from analysis.inputs import REPO
-
-TEMPLATES = REPO / "templates"
+from analysis.paths import TEMPLATES
 
 
 def full(value) -> str:

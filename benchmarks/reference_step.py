@@ -12,18 +12,16 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from analysis import (
-    lammps,  # noqa: E402
-    reference,  # noqa: E402
-)
-from analysis import model as chain_model  # noqa: E402
-from analysis import scene as scenes  # noqa: E402
-from analysis.inputs import REPO  # noqa: E402
+from analysis import paths  # noqa: E402
+from analysis.engines import reference  # noqa: E402
+from analysis.engines.lammps import dumps, render, run  # noqa: E402
+from analysis.model import chain  # noqa: E402
+from analysis.setup import scenes  # noqa: E402
 
 
 def main(repeats: int = 7) -> None:
-    scene = scenes.load(REPO / "inputs/scenes/double_container_precompressed_solitary.yaml")
-    model = chain_model.build(scene)
+    scene = scenes.load(paths.scene_file("double_container_precompressed_solitary"))
+    model = chain.build(scene)
     reference.simulate(model)  # load the compiled kernel from numba's cache (or compile it)
     per_step = []
     for _ in range(repeats):
@@ -33,9 +31,9 @@ def main(repeats: int = 7) -> None:
           f"median {statistics.median(per_step):.1f} ns/step "
           f"(min {min(per_step):.1f}, max {max(per_step):.1f})")
     with tempfile.TemporaryDirectory() as workdir:
-        lammps.render(model, workdir)
-        lammps.run(workdir)
-        loop = lammps.loop_time(Path(workdir) / lammps.LOG_FILE)
+        render.render(model, workdir)
+        run.run(workdir)
+        loop = dumps.loop_time(Path(workdir) / paths.LAMMPS_LOG)
     print(f"LAMMPS, same chain and steps: {loop / traj.steps * 1e9:.0f} ns/step (loop time, dumps "
           f"included)")
 

@@ -1,23 +1,16 @@
 """The simulate command: its outputs, and one-line errors for bad scenes."""
 
 import json
-import subprocess
-import sys
 
 import pandas as pd
 import pytest
 import yaml
 
-from analysis.inputs import REPO
-from tests.conftest import BASE
+from analysis.paths import REPO
+from tests.helpers import BASE, run_cli
 
 SUMMARY_KEYS = {"scene", "wall_peak_N", "wall_peak_time_s", "engine", "timestep_s", "steps",
                 "wall_clock_s"}
-
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "analysis", *map(str, args)], cwd=REPO,
-                          capture_output=True, text=True)
 
 
 def test_simulate_writes_signals_and_summary(tmp_path):
@@ -79,6 +72,7 @@ def test_timestep_override_that_does_not_divide_the_output_interval(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.lammps
 def test_lammps_engine_from_the_command_line(tmp_path):
     scene = REPO / "inputs/scenes/double_container_solitary.yaml"
     out = tmp_path / "out"

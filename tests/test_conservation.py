@@ -5,14 +5,15 @@ import math
 import numpy as np
 import pytest
 
-from analysis import hertz, observables, reference
-from analysis import model as chain_model
-from analysis import scene as scenes
-from analysis.inputs import REPO
+from analysis.engines import reference
+from analysis.measure import observables
+from analysis.model import chain, hertz
+from analysis.paths import REPO
+from analysis.setup import scenes
 
 
 def _energy_error(scene, timestep):
-    model = chain_model.build(scene.with_run(timestep=timestep))
+    model = chain.build(scene.with_run(timestep=timestep))
     traj = reference.simulate(model)
     total = observables.energies(model, traj)["energy_total_J"]
     return np.abs(total - total[0]).max() / model.striker_energy()

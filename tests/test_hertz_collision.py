@@ -1,30 +1,13 @@
 """Tier 1: two-sphere Hertz collisions in the reference integrator against closed forms.
 
-The analytic values are computed here from the paper's E and nu, independently of
-analysis.hertz and analysis.model, so a wrongly mixed cross modulus fails the test."""
-
-import math
+The analytic values (tests.helpers.analytic) are computed from the paper's E and nu,
+independently of analysis.model, so a wrongly mixed cross modulus fails the test."""
 
 import numpy as np
 import pytest
 
-from analysis import reference
-from tests.conftest import BEAD_D, two_sphere_collision
-
-E = {"steel316": (193e9, 0.30), "ptfe": (1.46e9, 0.46)}
-MASS = {"steel316": 0.45e-3, "ptfe": 0.123e-3}
-SPEED = 0.5  # m/s relative impact speed
-
-
-def analytic(mat1, mat2):
-    (e1, n1), (e2, n2) = E[mat1], E[mat2]
-    e_star = 1.0 / ((1 - n1**2) / e1 + (1 - n2**2) / e2)
-    r_star = (BEAD_D / 2) / 2
-    m_star = MASS[mat1] * MASS[mat2] / (MASS[mat1] + MASS[mat2])
-    delta = (15 * m_star * SPEED**2 / (16 * e_star * math.sqrt(r_star))) ** 0.4
-    force = 4 / 3 * e_star * math.sqrt(r_star) * delta**1.5
-    t_c = 2.868 * (m_star**2 / (r_star * e_star**2 * SPEED)) ** 0.2
-    return delta, force, t_c
+from analysis.engines import reference
+from tests.helpers import analytic, two_sphere_collision
 
 
 @pytest.mark.parametrize("mat1,mat2", [("steel316", "steel316"), ("ptfe", "ptfe"),
@@ -32,8 +15,7 @@ def analytic(mat1, mat2):
 def test_two_bead_collision(make_model, mat1, mat2):
     delta_a, force_a, t_c_a = analytic(mat1, mat2)
     dt = t_c_a / 20000  # 2e4 steps per contact: time-discretisation error ~1e-8, far below 0.5%
-    model = two_sphere_collision(make_model, mat1, mat2, MASS[mat1], MASS[mat2], SPEED,
-                                 timestep=dt, duration=round(1.5 * t_c_a / dt) * dt,
+    model = two_sphere_collision(make_model, mat1, mat2, timestep=dt, duration=round(1.5 * t_c_a / dt) * dt,
                                  output_interval=dt)
     traj = reference.simulate(model)
     force = traj.contact_force_N[:, 0]

@@ -7,21 +7,23 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis import lammps, reference
-from analysis import model as chain_model
-from analysis import scene as scenes
+from analysis import paths
+from analysis.engines import reference
+from analysis.engines.lammps import render, run
 from analysis.errors import EngineError
-from analysis.inputs import REPO
-from tests.conftest import two_sphere_collision
-from tests.test_hertz_collision import MASS, SPEED, analytic
+from analysis.model import chain
+from analysis.paths import REPO
+from analysis.pipeline.steps import run_engine
+from analysis.setup import scenes
+from tests.helpers import analytic, two_sphere_collision
 
 GOLDEN = Path(__file__).parent / "golden"
 GOLDEN_SCENES = ["double_container_precompressed_solitary", "uniform_steel_shock"]
 
 
 def _render(model, tmp_path):
-    lammps.render(model, tmp_path)
-    return (tmp_path / lammps.INPUT_FILE).read_text(), (tmp_path / lammps.DATA_FILE).read_text()
+    render.render(model, tmp_path)
+    return (tmp_path / paths.LAMMPS_INPUT).read_text(), (tmp_path / paths.LAMMPS_DATA).read_text()
 
 
 @pytest.mark.parametrize("name", GOLDEN_SCENES)
@@ -31,7 +33,7 @@ def test_rendered_input_matches_golden_file(name, tmp_path):
     scene = scenes.load(REPO / f"inputs/scenes/{name}.yaml")
     # The relative path the pipeline passes, so the header is machine-independent.
     scene = replace(scene, path=f"inputs/scenes/{name}.yaml")
-    text, data = _render(chain_model.build(scene), tmp_path)
+    text, data = _render(chain.build(scene), tmp_path)
     for suffix, rendered in (("lmp", text), ("data", data)):
         golden = GOLDEN / f"{name}.{suffix}"
         if os.environ.get("UPDATE_GOLDEN"):
@@ -59,16 +61,16 @@ def test_effect_block_appears_only_when_named(make_model, tmp_path, effect):
         assert "f_wall[4]" not in without
 
 
+@pytest.mark.lammps
 @pytest.mark.parametrize("mat1,mat2", [("steel316", "steel316"), ("steel316", "ptfe")])
 def test_lammps_two_bead_collision_against_analytic(make_model, tmp_path, mat1, mat2):
     """Peak overlap and force of a sphere-sphere collision in LAMMPS against Hertz, with
     E* computed independently from E and nu: a wrongly mixed cross modulus fails."""
     delta_a, force_a, t_c_a = analytic(mat1, mat2)
     dt = t_c_a / 5000  # 5000 steps per contact: the peak is resolved to ~1e-7
-    model = two_sphere_collision(make_model, mat1, mat2, MASS[mat1], MASS[mat2], SPEED,
-                                 timestep=dt, duration=round(0.6 * t_c_a / dt) * dt,
+    model = two_sphere_collision(make_model, mat1, mat2, timestep=dt, duration=round(0.6 * t_c_a / dt) * dt,
                                  output_interval=dt)
-    traj = lammps.simulate(model, tmp_path)
+    traj = run_engine(model, "lammps", tmp_path)
     overlap = model.radius[0] + model.radius[1] - (traj.position_m[:, 0] - traj.position_m[:, 1])
     # 1e-5: sampling every step puts a sample within dt/2 of the peak (error ~(dt/t_c)^2 ~ 1e-7);
     # the rest is the integration error. A mis-mixed modulus is off by percent.
@@ -76,18 +78,20 @@ def test_lammps_two_bead_collision_against_analytic(make_model, tmp_path, mat1, 
     assert overlap.max() == pytest.approx(delta_a, rel=1e-5)
 
 
+@pytest.mark.lammps
 def test_lammps_bead_on_wall_stays_at_rest(make_model, tmp_path):
     model = make_model(chain=[{"material": "steel316", "count": 1}],
                        striker={"material": "al2o3", "mass": 0.47e-3, "velocity": 0.0},
                        wall={"material": "steel316"}, gravity=9.81,
                        run={"duration": 1.0e-3, "timestep": 1.0e-8, "output_interval": 1.0e-5})
-    traj = lammps.simulate(model, tmp_path)
+    traj = run_engine(model, "lammps", tmp_path)
     # Same bound as the reference test: 1e-9 m/s over 1 ms.
     assert np.abs(traj.velocity_m_s).max() < 1e-9
     # The wall carries the weight of bead and striker, to round-off.
     np.testing.assert_allclose(traj.wall_force_N, 9.81 * model.mass.sum(), rtol=1e-9)
 
 
+@pytest.mark.lammps
 def test_lammps_agrees_with_reference_on_a_small_chain(make_model, tmp_path):
     """7 beads, steel and PTFE, wall, gravity and an added force, same dt: both codes are
     velocity Verlet on the same model, so they differ only by floating-point round-off."""
@@ -99,7 +103,7 @@ def test_lammps_agrees_with_reference_on_a_small_chain(make_model, tmp_path):
                        sensors={"top": 2, "soft": 4, "bottom": 7},
                        run={"duration": 3.0e-4, "timestep": 1.0e-8, "output_interval": 1.0e-6})
     ref = reference.simulate(model)
-    lmp = lammps.simulate(model, tmp_path)
+    lmp = run_engine(model, "lammps", tmp_path)
     assert lmp.wall_force_N.max() > 2.38 + 1.0  # the pulse has reached the wall
     scale = ref.contact_force_N.max()
     # 1e-8 of the largest force: round-off (1e-16 per operation) amplified by the chain's
@@ -111,9 +115,10 @@ def test_lammps_agrees_with_reference_on_a_small_chain(make_model, tmp_path):
                                atol=1e-8 * np.abs(ref.velocity_m_s).max())
 
 
+@pytest.mark.lammps
 def test_lammps_error_is_surfaced(make_model, tmp_path, monkeypatch):
     model = make_model()
-    real_render = lammps.render
+    real_render = render.render
 
     def broken_render(model, workdir):
         path = real_render(model, workdir)
@@ -121,14 +126,14 @@ def test_lammps_error_is_surfaced(make_model, tmp_path, monkeypatch):
                                                  "fix             integrate all nve/bogus"))
         return path
 
-    monkeypatch.setattr(lammps, "render", broken_render)
+    monkeypatch.setattr(render, "render", broken_render)
     with pytest.raises(EngineError, match=r"ERROR: .*nve/bogus"):
-        lammps.simulate(model, tmp_path)
+        run_engine(model, "lammps", tmp_path)
 
 
 def test_missing_lmp_is_a_clear_error(monkeypatch, tmp_path):
-    monkeypatch.setattr(lammps.sys, "executable", str(tmp_path / "python"))
+    monkeypatch.setattr(run.sys, "executable", str(tmp_path / "python"))
     monkeypatch.setenv("PATH", str(tmp_path))
     with pytest.raises(EngineError, match="lmp' not found"):
-        lammps.executable()
+        run.executable()
 

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from analysis import metrics, observables, reference
+from analysis.engines import reference
+from analysis.measure import metrics, observables
 
 T = np.linspace(0.0, 1e-3, 10001)  # s, 0.1 us sampling
 

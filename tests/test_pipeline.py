@@ -1,26 +1,20 @@
-"""Tier 4: the Snakemake pipeline: dry runs, lint, the SLURM profile, a tiny end-to-end run."""
+"""Tier 4: the Snakemake pipeline: dry runs, lint, the SLURM profile, a tiny end-to-end run,
+and the proof that each rule's code inputs hold every module its step imports."""
 
 import json
-import os
 import shutil
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 import yaml
 
-from analysis.inputs import REPO
+from analysis.cli import RECORD_MODULES
+from analysis.paths import REPO
+from analysis.pipeline.dependencies import module_file
+from tests.helpers import snakemake
 
-BIN = Path(sys.executable).parent
-SNAKEMAKE = str(BIN / "snakemake")
+pytestmark = pytest.mark.pipeline
+
 N_SCENES = len(list((REPO / "inputs/scenes").glob("*.yaml")))
-
-
-def snakemake(*args, cwd=REPO):
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}",
-           "PYTHONPATH": str(REPO)}
-    return subprocess.run([SNAKEMAKE, *args], cwd=cwd, env=env, capture_output=True, text=True)
 
 
 def _job_count(output: str, rule: str) -> int:
@@ -31,6 +25,15 @@ def _job_count(output: str, rule: str) -> int:
     raise AssertionError(f"rule {rule} not in the plan:\n{output}")
 
 
+def _planned_rules(output: str) -> set[str]:
+    rules = set()
+    for line in output.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit() and parts[0] not in ("total", "job"):
+            rules.add(parts[0])
+    return rules
+
+
 def test_dry_run_plans_every_scene():
     result = snakemake("-n", "--forceall", "--quiet", "rules")
     assert result.returncode == 0, result.stderr
@@ -39,7 +42,8 @@ def test_dry_run_plans_every_scene():
                  "parse_lammps", "compare", "scene_figures"):
         assert _job_count(out, rule) == N_SCENES
     assert _job_count(out, "signals") == 3 * N_SCENES  # reference, perturbed, lammps
-    assert _job_count(out, "report") == 1 and _job_count(out, "summary_figures") == 1
+    assert _job_count(out, "report") == 1
+    assert _job_count(out, "summary_figures") == 2  # soft_energy, wall_forces
 
 
 def test_lint_is_clean():
@@ -55,9 +59,12 @@ def test_slurm_profile_dry_run():
 
 
 def _workspace(tmp_path, pipeline_config, scenes):
-    """A pipeline workspace: the repository's code and templates, its own inputs."""
-    for name in ("analysis", "templates", "envs"):
-        (tmp_path / name).symlink_to(REPO / name)
+    """A pipeline workspace with its own copy of the code (so a test may touch it) and its
+    own inputs; commands run with PYTHONPATH on it."""
+    for name in ("analysis", "templates"):
+        shutil.copytree(REPO / name, tmp_path / name,
+                        ignore=shutil.ignore_patterns("__pycache__"))
+    (tmp_path / "envs").symlink_to(REPO / "envs")
     (tmp_path / "inputs/scenes").mkdir(parents=True)
     shutil.copytree(REPO / "inputs/schemas", tmp_path / "inputs/schemas")
     shutil.copy(REPO / "inputs/materials.yaml", tmp_path / "inputs")
@@ -77,9 +84,26 @@ TINY = {"name": "tiny", "bead_diameter": 4.76e-3,
         "run": {"duration": 2.0e-4, "timestep": 1.0e-8, "output_interval": 1.0e-6}}
 
 
-def test_tiny_end_to_end_run_and_rerun_does_nothing(tmp_path):
-    work = _workspace(tmp_path, {"scenes": "all"}, {"tiny": TINY})
-    first = snakemake("--cores", "2", cwd=work)
+def _rule_inputs(work, env) -> dict[str, tuple[str, set[str]]]:
+    """rule -> (its shell command, its input files), from snakemake --detailed-summary."""
+    summary = snakemake("--detailed-summary", cwd=work, env=env)
+    assert summary.returncode == 0, summary.stderr
+    lines = summary.stdout.strip().splitlines()
+    header = lines[0].split("\t")
+    rules = {}
+    for line in lines[1:]:
+        row = dict(zip(header, line.split("\t"), strict=False))
+        rules[row["rule"]] = (row["shellcmd"], set(row["input-file(s)"].split(",")))
+    return rules
+
+
+@pytest.mark.slow
+@pytest.mark.lammps
+def test_tiny_end_to_end_run_with_derived_code_inputs(tmp_path):
+    work = _workspace(tmp_path / "work", {"scenes": "all"}, {"tiny": TINY})
+    record = tmp_path / "imports"
+    env = {"PYTHONPATH": str(work), RECORD_MODULES: str(record)}
+    first = snakemake("--cores", "2", cwd=work, env=env)
     assert first.returncode == 0, first.stderr[-3000:]
     comparison = json.loads((work / "results/tiny/comparison.json").read_text())
     assert comparison["wall_peak_agrees"] and not comparison["chaotic"]
@@ -88,15 +112,46 @@ def test_tiny_end_to_end_run_and_rerun_does_nothing(tmp_path):
     for figure in ("forces", "space_time"):
         for ext in ("png", "pdf"):
             assert (work / f"results/tiny/figures/{figure}.{ext}").stat().st_size > 1000
-    again = snakemake("--cores", "2", cwd=work)
+
+    # Every module a step imported on this real run is among its rule's inputs.
+    rules = _rule_inputs(work, env)
+    steps_seen = set()
+    for path in record.glob("*.json"):
+        recorded = json.loads(path.read_text())
+        step = recorded["step"]
+        steps_seen.add(step)
+        command = f"python -m analysis {step.replace('_', '-')} "
+        matching = [r for r, (shell, _) in rules.items() if shell.startswith(command)]
+        assert matching, f"no rule runs {command!r}"
+        for rule in matching:
+            inputs = rules[rule][1]
+            missing = [m for m in recorded["modules"]
+                       if str(module_file(m).relative_to(REPO)) not in inputs]
+            assert not missing, f"rule {rule} lacks code inputs {missing}"
+    assert {"integrate", "render", "run_lammps", "parse", "signals", "compare", "scene_figures",
+            "report"} <= steps_seen
+
+    again = snakemake("--cores", "2", cwd=work, env=env)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+    # Editing the dump reader replans the parse and what follows it, nothing before it.
+    # (An edit, not a touch: Snakemake skips inputs whose mtime changed but checksum did not.)
+    dumps = work / "analysis/engines/lammps/dumps.py"
+    dumps.write_text(dumps.read_text() + "# edited\n")
+    plan = snakemake("-n", "--quiet", "rules", cwd=work, env=env)
+    assert plan.returncode == 0, plan.stderr
+    planned = _planned_rules(plan.stdout + plan.stderr)
+    assert {"parse_lammps", "signals", "compare", "scene_figures", "report"} <= planned
+    assert not planned & {"integrate_reference", "integrate_perturbed", "render_lammps",
+                          "run_lammps"}
+    assert _job_count(plan.stdout + plan.stderr, "signals") == 1  # the LAMMPS run's only
 
 
 @pytest.mark.parametrize("config,words", [({"scenes": ["nope"]}, "unknown scene(s) nope"),
                                           ({"scenes": "all", "extra": 1}, "extra")])
 def test_bad_pipeline_config_is_a_clear_error(tmp_path, config, words):
     work = _workspace(tmp_path, config, {"tiny": TINY})
-    result = snakemake("-n", cwd=work)
+    result = snakemake("-n", cwd=work, env={"PYTHONPATH": str(work)})
     assert result.returncode != 0
     assert words in result.stdout + result.stderr
     assert not (work / "results").exists()

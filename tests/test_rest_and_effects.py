@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from analysis import reference
-from analysis.effects import AddedForce, Gravity, Wall
+from analysis.engines import reference
+from analysis.model.effects import AddedForce, Gravity, Wall
 
 COLUMN = [{"material": "steel316", "count": 4}, {"material": "ptfe", "count": 3},
           {"material": "steel316", "count": 3}]

@@ -28,6 +28,12 @@ def stiffness(e_star: float, r_star: float) -> float:
     return 4.0 / 3.0 * e_star * np.sqrt(r_star)
 
 
+def modulus_for(k: float, r_star: float) -> float:
+    """E that gives stiffness k (N/m^1.5) at R* for two like bodies with nu = 0, whose
+    E* = E/2: E = 2 k / (4/3 sqrt(R*)) (Pa). How LAMMPS is told an exact k."""
+    return 2.0 * k / (4.0 / 3.0 * np.sqrt(r_star))
+
+
 def elastic_energy(force, k):
     """Energy stored in a Hertz contact carrying force F: (2/5) F delta, delta = (F/k)^(2/3) (J)."""
     return 0.4 * force ** (5.0 / 3.0) / k ** (2.0 / 3.0)

@@ -1,25 +1,22 @@
 """LAMMPS against the reference integrator, for one scene at the same timestep.
 
 Some scenes are chaotic: under the 63 g striker the beads rattle, and a perturbation of
-1e-12 in the striker's speed changes the late wall force by tens of percent. Round-off
-differences between two correct codes grow the same way. So the comparison has a
-*predictability horizon*: the first time a reference run with the striker's speed scaled by
-1 + 1e-12 departs from the unperturbed one by more than 0.1 % of a force's peak, in any
-force signal. Before it, both codes must agree closely; after it, each code gives one
-equally valid sample of a chaotic evolution and only statistics can be compared.
+PERTURBATION in the striker's speed changes the late wall force by tens of percent.
+Round-off differences between two correct codes grow the same way. So the comparison has a
+*predictability horizon*: the last sample at which a reference run with the striker's speed
+scaled by 1 + PERTURBATION still agrees with the unperturbed one to within DEPARTURE of
+every force signal's peak. Up to it, both codes must agree closely; after it, each code
+gives one equally valid sample of a chaotic evolution and only statistics can be compared.
 """
-
-import json
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from analysis import metrics, observables
-from analysis.files import write_json
+from analysis.measure import metrics, observables
 
-PEAK_TOLERANCE = 0.005  # the wall peaks of the two codes must differ by less than 0.5 %
+PERTURBATION = 1e-12    # relative change of the striker's speed in the perturbed reference run
 DEPARTURE = 1e-3        # a departure of 0.1 % of a signal's peak ends the horizon
+PEAK_TOLERANCE = 0.005  # the wall peaks of the two codes must differ by less than 0.5 %
 
 
 def relative_l2(a: np.ndarray, b: np.ndarray) -> float:
@@ -35,12 +32,14 @@ def force_columns(table: pd.DataFrame) -> list[str]:
 
 
 def predictability_horizon(reference: pd.DataFrame, perturbed: pd.DataFrame) -> float:
-    """First time (s) the perturbed reference departs from the reference by more than
-    DEPARTURE of a force signal's peak; the run's end if it never does."""
+    """The last sample time (s) at which the perturbed reference still agrees with the
+    reference to within DEPARTURE of every force signal's peak (t = 0 if it departs at the
+    first sample after it); the run's end if it never departs."""
     t = reference["time_s"].to_numpy()
     first = t.size
     for column in force_columns(reference):
-        a, b = metrics.dynamic(reference[column].to_numpy()), metrics.dynamic(perturbed[column].to_numpy())
+        a = metrics.dynamic(reference[column].to_numpy())
+        b = metrics.dynamic(perturbed[column].to_numpy())
         scale = np.abs(a).max()
         departed = np.flatnonzero(np.abs(a - b) > DEPARTURE * scale) if scale > 0 else []
         if len(departed):
@@ -54,6 +53,9 @@ def _wall_peak(table: pd.DataFrame, until: float) -> float:
 
 def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFrame,
             lammps_summary: dict, reference_summary: dict) -> dict:
+    """The comparison record of one scene (comparison.json): wall peaks over the whole run
+    and up to the horizon, their relative differences, relative L2 of every force signal,
+    the largest difference of the total energy, and both engines' wall-clock times."""
     if not np.array_equal(lammps["time_s"].to_numpy(), reference["time_s"].to_numpy()):
         raise ValueError("the two runs were not sampled at the same times")
     end = float(reference["time_s"].iloc[-1])
@@ -83,17 +85,3 @@ def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFra
                          "reference": reference_summary["wall_clock_s"]},
         "steps": reference_summary["steps"], "timestep_s": reference_summary["timestep_s"],
     }
-
-
-def _read(folder: Path):
-    return (pd.read_csv(folder / "signals.csv"),
-            json.loads((folder / "summary.json").read_text()))
-
-
-def compare_files(lammps_dir, reference_dir, perturbed_dir, out) -> dict:
-    """Compare engine output folders (signals.csv, summary.json); write out as JSON."""
-    (sig_l, sum_l), (sig_r, sum_r) = _read(Path(lammps_dir)), _read(Path(reference_dir))
-    sig_p, _ = _read(Path(perturbed_dir))
-    result = compare(sig_l, sig_r, sig_p, sum_l, sum_r)
-    write_json(out, result)
-    return result

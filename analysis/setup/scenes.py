@@ -11,8 +11,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from analysis.errors import InputError
-from analysis.inputs import load_validated
-from analysis.materials import DEFAULT_MATERIALS, Material, load_materials
+from analysis.paths import MATERIALS
+from analysis.setup.materials import Material, load_materials
+from analysis.setup.schema import load_validated
 
 # Used to turn a drop height into an impact speed when the scene itself has no gravity:
 # the experiment's striker fell on Earth even if a scene switches gravity off in the chain.
@@ -36,7 +37,9 @@ class Striker:
 
 
 @dataclass(frozen=True)
-class AddedForce:
+class AddedForceSpec:
+    """The scene's added_force key; the model turns it into the AddedForce effect."""
+
     beads: tuple[int, ...]  # bead numbers, 1 = top
     force: float            # N, downward, on each listed bead
 
@@ -66,7 +69,7 @@ class Scene:
     striker: Striker
     wall: Material | None
     gravity: float | None
-    added_force: AddedForce | None
+    added_force: AddedForceSpec | None
     sensors: dict[str, int]
     run: Run
 
@@ -76,9 +79,10 @@ class Scene:
 
     def with_run(self, timestep: float | None = None, duration: float | None = None) -> "Scene":
         """The same scene with another timestep or duration (output interval unchanged)."""
-        run = Run(duration=duration or self.run.duration, timestep=timestep or self.run.timestep,
+        run = Run(duration=self.run.duration if duration is None else duration,
+                  timestep=self.run.timestep if timestep is None else timestep,
                   output_interval=self.run.output_interval)
-        _check_run(run, self.path, "--timestep", "--duration")
+        _check_run(run, self.path, "--timestep", "--duration", "--timestep")
         return replace(self, run=run)
 
 
@@ -96,7 +100,12 @@ def _is_whole(ratio: float) -> bool:
     return abs(ratio - round(ratio)) <= 1e-9 * max(1.0, abs(ratio)) and round(ratio) >= 1
 
 
-def _check_run(run: Run, path, interval_key: str, duration_key: str) -> None:
+def _check_run(run: Run, path, interval_key: str, duration_key: str,
+               timestep_key: str = "run.timestep") -> None:
+    for key, value in ((timestep_key, run.timestep), (duration_key, run.duration)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise InputError(path, key, f"{value!r} is not a positive finite time",
+                             "give a time in s greater than 0")
     if not _is_whole(run.output_interval / run.timestep):
         raise InputError(path, interval_key,
                          f"output interval {run.output_interval:g} s is not a whole number of "
@@ -118,7 +127,7 @@ def _material(materials: dict[str, Material], name: str, path, key: str) -> Mate
                          "inputs/materials.yaml") from None
 
 
-def load(path, materials_path=DEFAULT_MATERIALS) -> Scene:
+def load(path, materials_path=MATERIALS) -> Scene:
     """Read, validate and freeze a scene file."""
     path = Path(path)
     data = load_validated(path, "scene.schema.json")
@@ -164,7 +173,7 @@ def load(path, materials_path=DEFAULT_MATERIALS) -> Scene:
                 raise InputError(path, f"added_force.beads[{j}]",
                                  f"bead {bead} is not in the chain of {bead_count} beads",
                                  f"use bead numbers 1..{bead_count} (1 = top)")
-        added = AddedForce(beads=beads, force=data["added_force"]["force"])
+        added = AddedForceSpec(beads=beads, force=data["added_force"]["force"])
 
     sensors = dict(data["sensors"])
     for name, bead in sensors.items():

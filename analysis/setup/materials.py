@@ -3,9 +3,8 @@
 from dataclasses import dataclass
 from pathlib import Path
 
-from analysis.inputs import REPO, load_validated
-
-DEFAULT_MATERIALS = REPO / "inputs" / "materials.yaml"
+from analysis.paths import MATERIALS
+from analysis.setup.schema import load_validated
 
 
 @dataclass(frozen=True)
@@ -17,6 +16,6 @@ class Material:
     source: str
 
 
-def load_materials(path=DEFAULT_MATERIALS) -> dict[str, Material]:
+def load_materials(path=MATERIALS) -> dict[str, Material]:
     data = load_validated(Path(path), "materials.schema.json")
     return {name: Material(name=name, **fields) for name, fields in data.items()}

@@ -1,4 +1,4 @@
-"""Reading LAMMPS dumps into the shared Trajectory, at full precision.
+"""Reading a finished LAMMPS run (dumps and log) into the shared Trajectory, at full precision.
 
 - The per-atom dump is read with MDAnalysis' DumpReader. It stores positions, velocities
   and forces as float32, so the full-precision z and vz are dumped again as per-atom
@@ -10,18 +10,19 @@
   Contact c joins atoms c+1 and c+2 (bodies c and c+1); a contact not listed carries 0.
 """
 
+import re
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from MDAnalysis.coordinates.LAMMPS import DumpReader
 
+from analysis import paths
+from analysis.engines.lammps import WALL_COLUMN
+from analysis.engines.trajectory import Trajectory
 from analysis.errors import EngineError
-from analysis.model import ChainModel
-from analysis.trajectory import Trajectory
-
-WALL_FIX = "wall"                 # ID of the fix wall/gran in the rendered input
-WALL_COLUMN = f"f_{WALL_FIX}[4]"  # its contacts array, column 4: fz on the bead
+from analysis.model.chain import ChainModel
 
 
 def read_atoms(path, n_bodies: int, has_wall: bool):
@@ -87,3 +88,18 @@ def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float) -> T
     return Trajectory(engine="lammps", time_s=steps * run.timestep, position_m=z,
                       velocity_m_s=vz, contact_force_N=forces, wall_force_N=wall,
                       timestep_s=run.timestep, steps=run.steps, wall_clock_s=wall_clock_s)
+
+
+def loop_time(log_path: Path) -> float:
+    """The 'Loop time' of the run (s) that LAMMPS wrote in its log: integration and dumps."""
+    loop = re.search(r"Loop time of ([0-9.eE+-]+)", Path(log_path).read_text())
+    if loop is None:
+        raise EngineError(f"LAMMPS finished without a 'Loop time' line in {log_path}")
+    return float(loop.group(1))
+
+
+def parse(model: ChainModel, workdir: Path) -> Trajectory:
+    """The Trajectory of a finished run in workdir; wall_clock_s is LAMMPS' own Loop time."""
+    workdir = Path(workdir)
+    return read(model, workdir / paths.ATOMS_DUMP, workdir / paths.CONTACTS_DUMP,
+                wall_clock_s=loop_time(workdir / paths.LAMMPS_LOG))

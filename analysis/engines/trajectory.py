@@ -1,6 +1,6 @@
 """The Trajectory both engines produce, and from which every observable is computed."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -27,17 +27,11 @@ class Trajectory:
 
     def save(self, path) -> None:
         with open(path, "wb") as fh:  # a file object: numpy would append .npz to a bare name
-            np.savez_compressed(fh, engine=self.engine, time_s=self.time_s,
-                                position_m=self.position_m, velocity_m_s=self.velocity_m_s,
-                                contact_force_N=self.contact_force_N,
-                                wall_force_N=self.wall_force_N, timestep_s=self.timestep_s,
-                                steps=self.steps, wall_clock_s=self.wall_clock_s)
+            np.savez_compressed(fh, **{f.name: getattr(self, f.name) for f in fields(self)})
 
     @classmethod
     def load(cls, path) -> "Trajectory":
         with np.load(path) as data:
-            return cls(engine=str(data["engine"]), time_s=data["time_s"],
-                       position_m=data["position_m"], velocity_m_s=data["velocity_m_s"],
-                       contact_force_N=data["contact_force_N"], wall_force_N=data["wall_force_N"],
-                       timestep_s=float(data["timestep_s"]), steps=int(data["steps"]),
-                       wall_clock_s=float(data["wall_clock_s"]))
+            # Each stored array becomes the field's own type (0-d arrays -> str, float, int).
+            return cls(**{f.name: data[f.name] if f.type is np.ndarray else f.type(data[f.name])
+                          for f in fields(cls)})

@@ -13,8 +13,8 @@ from functools import cache
 import numpy as np
 from numba import njit
 
-from analysis.model import ChainModel
-from analysis.trajectory import Trajectory
+from analysis.engines.trajectory import Trajectory
+from analysis.model.chain import ChainModel
 
 
 @njit(cache=True, inline="always")

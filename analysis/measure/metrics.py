@@ -27,7 +27,7 @@ def _crossing(t, x, level, start=0):
     return t[i - 1] + (level - x[i - 1]) / (x[i] - x[i - 1]) * (t[i] - t[i - 1])
 
 
-def first_pulse(t, force):
+def first_pulse(force):
     """Index of the first pulse's peak: the first local maximum of the dynamic force that
     reaches half of its largest value."""
     x = dynamic(force)
@@ -39,13 +39,13 @@ def arrival_time(t, force) -> float:
     """Arrival of the first pulse: when its dynamic force first reaches 10 % of that
     pulse's peak."""
     x = dynamic(force)
-    return _crossing(t, x, PULSE_LEVEL * x[first_pulse(t, force)])
+    return _crossing(t, x, PULSE_LEVEL * x[first_pulse(force)])
 
 
 def pulse_width(t, force) -> float:
     """Duration of the first pulse: the time its dynamic force stays above 10 % of its peak."""
     x = dynamic(force)
-    i = first_pulse(t, force)
+    i = first_pulse(force)
     level = PULSE_LEVEL * x[i]
     below_before = np.flatnonzero(x[:i] < level)
     below_after = np.flatnonzero(x[i:] < level)
@@ -89,7 +89,7 @@ def impulse(t, force) -> float:
 def speed(t, force_a, force_b, distance) -> float:
     """Pulse speed between two beads distance apart: distance over the difference of the
     times of the first pulse's peak at each."""
-    return distance / (t[first_pulse(t, force_b)] - t[first_pulse(t, force_a)])
+    return distance / (t[first_pulse(force_b)] - t[first_pulse(force_a)])
 
 
 def first_rebound_leak(t, soft_energy, below_energy, top_contact, bottom_contact) -> float:

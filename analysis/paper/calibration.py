@@ -3,15 +3,16 @@
 import math
 from dataclasses import replace
 
-from analysis import model as chain_model
-from analysis import observables, reference
-from analysis.scene import Scene, impact_speed
+from analysis.engines import reference
+from analysis.measure import observables
+from analysis.model import chain
+from analysis.setup.scenes import Scene, impact_speed
 
 
 def wall_peak_at(scene: Scene, drop_height: float) -> float:
     striker = replace(scene.striker, drop_height=drop_height,
                       velocity=impact_speed(drop_height, scene.gravity))
-    model = chain_model.build(replace(scene, striker=striker))
+    model = chain.build(replace(scene, striker=striker))
     traj = reference.simulate(model)
     return observables.wall_peak(observables.signals(model, traj))[0]
 

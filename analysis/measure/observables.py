@@ -21,9 +21,9 @@ the section energies of a column at rest are exactly zero and they are never neg
 import numpy as np
 import pandas as pd
 
-from analysis import hertz
-from analysis.model import ChainModel
-from analysis.trajectory import Trajectory
+from analysis.engines.trajectory import Trajectory
+from analysis.model import hertz
+from analysis.model.chain import ChainModel
 
 
 def contact_overlap(model: ChainModel, traj: Trajectory) -> np.ndarray:
@@ -86,8 +86,16 @@ def signals(model: ChainModel, traj: Trajectory) -> pd.DataFrame:
     return pd.DataFrame(columns)
 
 
+def soft_energy_fraction(model: ChainModel, table: pd.DataFrame, material: str = "ptfe"
+                         ) -> np.ndarray:
+    """Energy held in all sections of the soft material as a fraction of the striker's energy."""
+    columns = [f"energy_{s.label}_J" for s in model.sections if s.material == material]
+    return table[columns].sum(axis=1).to_numpy() / model.striker_energy()
+
+
 def wall_peak(table: pd.DataFrame) -> tuple[float, float]:
-    """Largest rise of the wall force above its value at t = 0 (N), and when (s)."""
+    """Wall peak: the largest rise of the wall force above its value at t = 0 (N), over the
+    output samples, and when (s)."""
     rise = table["wall_N"].to_numpy() - table["wall_N"].iloc[0]
     i = int(np.argmax(rise))
     return float(rise[i]), float(table["time_s"].iloc[i])

@@ -15,10 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analysis import hertz
-from analysis.effects import AddedForce, Effect, Gravity, Wall
 from analysis.errors import InputError
-from analysis.scene import Scene
+from analysis.model import hertz
+from analysis.model.effects import AddedForce, Effect, Gravity, Wall
+from analysis.setup.scenes import Scene
 
 
 @dataclass(frozen=True)
@@ -30,6 +30,16 @@ class SectionSpan:
     first_bead: int  # bead numbers, inclusive
     last_bead: int
 
+    @property
+    def contact_above(self) -> int:
+        """Index of the contact on the section's top interface (0: the striker's contact)."""
+        return self.first_bead - 1
+
+    @property
+    def contact_below(self) -> int:
+        """Index of the contact on the section's bottom interface (n_beads: the wall's)."""
+        return self.last_bead
+
 
 @dataclass(frozen=True, eq=False)
 class ChainModel:
@@ -38,7 +48,6 @@ class ChainModel:
     mass: np.ndarray                   # (n_bodies,) kg
     radius: np.ndarray                 # (n_bodies,) m, contact radius (striker: tip or bead radius)
     contact_stiffness: np.ndarray      # (n_contacts,) N/m^1.5, k of F = k delta^1.5
-    contact_reduced_radius: np.ndarray  # (n_contacts,) m, R*
     effects: tuple[Effect, ...]
     position: np.ndarray               # (n_bodies,) m, initial z of the body centres
     velocity: np.ndarray               # (n_bodies,) m/s, initial vz
@@ -57,6 +66,11 @@ class ChainModel:
     @property
     def wall(self) -> Wall | None:
         return _wall_of(self.effects)
+
+    def section_below(self, span: SectionSpan) -> SectionSpan | None:
+        """The section under span, None for the bottom one."""
+        i = self.sections.index(span)
+        return self.sections[i + 1] if i + 1 < len(self.sections) else None
 
     def body_force(self) -> np.ndarray | None:
         """Sum of the constant forces of the active body-force effects (N, +z), None if none."""
@@ -103,11 +117,11 @@ def _effects(scene: Scene, bottom) -> tuple[Effect, ...]:
     if scene.added_force is not None:
         effects.append(AddedForce(scene.added_force.beads, scene.added_force.force))
     if scene.wall is not None:
-        material, radius = bottom
+        material, radius, body = bottom
         e_star = hertz.effective_modulus(material.youngs_modulus, material.poisson_ratio,
                                          scene.wall.youngs_modulus, scene.wall.poisson_ratio)
         r_star = hertz.reduced_radius(radius, None)
-        effects.append(Wall(scene.wall.name, hertz.stiffness(e_star, r_star), r_star))
+        effects.append(Wall(scene.wall.name, hertz.stiffness(e_star, r_star), r_star, body))
     return tuple(effects)
 
 
@@ -130,14 +144,14 @@ def build(scene: Scene) -> ChainModel:
                        for a, b in zip(materials[:-1], materials[1:], strict=True)])
     stiffness = hertz.stiffness(e_star, r_star)
 
-    effects = _effects(scene, (beads[-1].material, bead_radius))
+    effects = _effects(scene, (beads[-1].material, bead_radius, mass.size - 1))
     wall = _wall_of(effects)
     static, wall_force = _static_loads(scene, _total_body_force(effects, mass), wall)
     position = _rest_positions(radius, stiffness, static, wall, wall_force)
     velocity = np.zeros_like(mass)
     velocity[0] = -striker.velocity
     return ChainModel(scene=scene, material=tuple(m.name for m in materials), mass=mass,
-                      radius=radius, contact_stiffness=stiffness, contact_reduced_radius=r_star,
+                      radius=radius, contact_stiffness=stiffness,
                       effects=effects, position=position, velocity=velocity,
                       static_contact_force=static, static_wall_force=wall_force,
                       sections=_sections(scene))

@@ -10,10 +10,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import PowerNorm  # noqa: E402
 
-from analysis import claims, metrics  # noqa: E402
+from analysis.engines.trajectory import ENGINES  # noqa: E402
 from analysis.files import atomic_write  # noqa: E402
-from analysis.results import Results  # noqa: E402
-from analysis.trajectory import ENGINES  # noqa: E402
+from analysis.measure import metrics, observables  # noqa: E402
+from analysis.measure.runs import RunSource  # noqa: E402
 
 US = 1e6  # s -> us
 plt.rcParams.update({"font.size": 9, "axes.titlesize": 10, "figure.dpi": 150,
@@ -31,7 +31,7 @@ def save(fig, base: Path) -> list[Path]:
     return paths
 
 
-def force_stack(results: Results, scene: str, base: Path, horizon: float | None = None):
+def force_stack(results: RunSource, scene: str, base: Path, horizon: float | None = None):
     """Dynamic force at every sensor (top to bottom) and at the wall, stacked with an offset,
     both codes overlaid; a chaotic scene's predictability horizon (s) is marked."""
     model = results.model(scene)
@@ -62,7 +62,7 @@ def force_stack(results: Results, scene: str, base: Path, horizon: float | None 
     return save(fig, base)
 
 
-def space_time(results: Results, scene: str, base: Path, engine: str = "lammps"):
+def space_time(results: RunSource, scene: str, base: Path, engine: str = "lammps"):
     """Contact force along the chain against time: trapping shows as bright bands held
     between the section interfaces."""
     model, traj = results.model(scene), results.trajectory(scene, engine)
@@ -85,9 +85,17 @@ SOFT_ENERGY_SCENES = ["single_container_solitary", "double_container_solitary",
                       "single_container_shock", "double_container_shock"]
 WALL_SCENES = ["uniform_steel_solitary", "single_container_solitary", "double_container_solitary",
                "double_container_precompressed_solitary"]
+# The figures across scenes, and the scenes each needs (the pipeline makes a figure only when
+# all its scenes are selected).
+SUMMARY_FIGURES = {"soft_energy": SOFT_ENERGY_SCENES, "wall_forces": WALL_SCENES}
 
 
-def soft_energy(results: Results, base: Path):
+def summary_figure(results: RunSource, name: str, base: Path):
+    """The figure across scenes of that name (a key of SUMMARY_FIGURES)."""
+    return {"soft_energy": soft_energy, "wall_forces": wall_forces}[name](results, base)
+
+
+def soft_energy(results: RunSource, base: Path):
     """Energy held in the PTFE sections as a fraction of the striker's energy."""
     fig, axes = plt.subplots(1, 2, figsize=(7.5, 3.0), sharey=True)
     for scene in SOFT_ENERGY_SCENES:
@@ -95,7 +103,7 @@ def soft_energy(results: Results, base: Path):
         for engine in reversed(ENGINES):
             t = results.signals(scene, engine)["time_s"] * US
             style = ENGINE_STYLE[engine]
-            ax.plot(t, claims.soft_energy(results, scene, engine),
+            ax.plot(t, observables.soft_energy_fraction(results.model(scene), results.signals(scene, engine)),
                     color="C1" if scene.startswith("double") else "C2", lw=style["lw"],
                     ls=style.get("ls", "-"),
                     label=f"{scene.split('_')[0]} ({style['label']})")
@@ -107,7 +115,7 @@ def soft_energy(results: Results, base: Path):
     return save(fig, base)
 
 
-def wall_forces(results: Results, base: Path, engine: str = "lammps"):
+def wall_forces(results: RunSource, base: Path, engine: str = "lammps"):
     """Dynamic wall force of the uniform, single, double and precompressed double chains."""
     fig, ax = plt.subplots(figsize=(6.5, 3.2))
     for i, scene in enumerate(WALL_SCENES):

@@ -8,9 +8,7 @@ import jsonschema
 import yaml
 
 from analysis.errors import InputError
-
-REPO = Path(__file__).resolve().parent.parent
-SCHEMAS = REPO / "inputs" / "schemas"
+from analysis.paths import SCHEMAS
 
 
 class _Loader(yaml.SafeLoader):

@@ -1,0 +1,31 @@
+"""The Python API in one call: a scene file in, one engine's run out.
+
+    from analysis.api import simulate
+    run = simulate("inputs/scenes/double_container_solitary.yaml")   # reference engine
+    run.signals["wall_N"].max(), run.model.n_beads, run.trajectory.contact_force_N.shape
+
+For finished pipeline runs use analysis.pipeline.results.Results; for the pieces,
+analysis.setup.scenes.load, analysis.model.chain.build, analysis.measure.observables.
+"""
+
+import tempfile
+from pathlib import Path
+
+from analysis.measure import observables
+from analysis.measure.runs import Run
+from analysis.model import chain
+from analysis.pipeline import steps
+
+
+def simulate(scene, engine: str = "reference", workdir=None, timestep=None, duration=None) -> Run:
+    """Run a scene (a path, or a Scene of analysis.setup.scenes) in one engine, in memory.
+
+    LAMMPS writes its files into workdir (a temporary folder, removed after, if None)."""
+    scene = steps.load_scene(scene, timestep, duration) if isinstance(scene, str | Path) else scene
+    model = chain.build(scene)
+    if engine == "lammps" and workdir is None:
+        with tempfile.TemporaryDirectory() as tmp:
+            traj = steps.run_engine(model, engine, Path(tmp))
+    else:
+        traj = steps.run_engine(model, engine, workdir)
+    return Run(model, traj, observables.signals(model, traj))

@@ -1,0 +1,66 @@
+"""What the paper's side measures: one engine's ``Run`` of a scene, and any ``RunSource``.
+
+A run source answers ``model(scene)``, ``trajectory(scene, engine)`` and
+``signals(scene, engine)``: a results folder (analysis.pipeline.results.Results) or runs
+held in memory (``MemoryRuns``), so claims and figures work on either.
+"""
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+import pandas as pd
+
+from analysis.engines.trajectory import Trajectory
+from analysis.measure import observables
+from analysis.model.chain import ChainModel
+
+
+class RunSource(Protocol):
+    def model(self, scene: str) -> ChainModel: ...
+    def trajectory(self, scene: str, engine: str) -> Trajectory: ...
+    def signals(self, scene: str, engine: str) -> pd.DataFrame: ...
+
+
+@dataclass(frozen=True)
+class Run:
+    """One engine's run of one scene."""
+
+    model: ChainModel
+    trajectory: Trajectory
+    signals: pd.DataFrame
+
+    @property
+    def time(self) -> np.ndarray:
+        return self.signals["time_s"].to_numpy()
+
+    def column(self, name: str) -> np.ndarray:
+        return self.signals[name].to_numpy()
+
+
+def run_of(source: RunSource, scene: str, engine: str) -> Run:
+    return Run(source.model(scene), source.trajectory(scene, engine), source.signals(scene, engine))
+
+
+@dataclass
+class MemoryRuns:
+    """Runs held in memory: add(model, trajectory) per scene and engine."""
+
+    models: dict[str, ChainModel] = field(default_factory=dict)
+    trajectories: dict[tuple[str, str], Trajectory] = field(default_factory=dict)
+    tables: dict[tuple[str, str], pd.DataFrame] = field(default_factory=dict)
+
+    def add(self, model: ChainModel, traj: Trajectory) -> None:
+        name = model.scene.name
+        self.models[name] = model
+        self.trajectories[name, traj.engine] = traj
+        self.tables[name, traj.engine] = observables.signals(model, traj)
+
+    def model(self, scene: str) -> ChainModel:
+        return self.models[scene]
+
+    def trajectory(self, scene: str, engine: str) -> Trajectory:
+        return self.trajectories[scene, engine]
+
+    def signals(self, scene: str, engine: str) -> pd.DataFrame:
+        return self.tables[scene, engine]

@@ -1,0 +1,297 @@
+"""The paper's claims, each a record beside what both codes computed.
+
+A claim names its scenes once (by file name), a ``measure`` that takes one ``Run`` per scene,
+in that order, and returns a tuple of numbers (with the methods of analysis.measure), how to
+``show`` them, and a ``verdict`` rule. Sections and contacts come from each run's model.
+Nothing here is tuned to the paper: a verdict is a fixed band around the paper's value
+(``Near``) or the direction of the effect the paper describes (``Direction``).
+
+``evaluate`` takes any RunSource (analysis.measure.runs): a results folder or runs held
+in memory.
+"""
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from analysis.engines.trajectory import ENGINES
+from analysis.measure import metrics, observables
+from analysis.measure.runs import Run, RunSource, run_of
+from analysis.model import hertz
+
+# ---- verdict rules ------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Near:
+    """Against a paper value: within 10 % agrees, within 30 % is close, else differs."""
+
+    target: float
+    unit: str = ""
+    scale: float = 1.0  # multiplies the first measured value into the paper's unit
+    note: str = ""      # appended to the verdict
+
+    def __call__(self, values: tuple) -> str:
+        off = (values[0] * self.scale - self.target) / self.target
+        words = (f"{abs(off):.0%} {'above' if off > 0 else 'below'} the paper's "
+                 f"{self.target:g}{self.unit}")
+        band = "agrees" if abs(off) <= 0.10 else "close" if abs(off) <= 0.30 else "differs"
+        return f"{band} ({words})" + (f"; {self.note}" if self.note else "")
+
+
+@dataclass(frozen=True)
+class Direction:
+    """Against a described effect: whether it holds on the measured values."""
+
+    holds: Callable[[tuple], bool]
+    yes: str
+    no: str
+
+    def __call__(self, values: tuple) -> str:
+        return f"agrees: {self.yes}" if self.holds(values) else f"does not agree: {self.no}"
+
+
+@dataclass(frozen=True)
+class Claim:
+    key: str
+    statement: str                  # the paper's claim, in its words
+    scenes: tuple[str, ...]         # scene file names; measure gets one Run per scene
+    measure: Callable[..., tuple]   # (*runs) -> numbers
+    show: Callable[[tuple], str]    # numbers -> text for the table
+    verdict: Callable[[tuple], str]  # numbers -> verdict in words
+    paper_numerical: str = ""       # the paper's computed value, as the paper writes it
+    paper_experimental: str = ""
+
+
+# ---- measurements: functions of one Run -------------------------------------------------
+
+def wall_peak(run: Run) -> float:
+    return observables.wall_peak(run.signals)[0]
+
+
+def on_signal(column: str, metric: Callable) -> Callable[[Run], float]:
+    """metric(t, signal) of one signal column."""
+    return lambda run: metric(run.time, run.column(column))
+
+
+def each(measure: Callable[[Run], float]) -> Callable[..., tuple]:
+    """The same measure on every scene of the claim: (value in the first, in the second, ...)."""
+    return lambda *runs: tuple(measure(run) for run in runs)
+
+
+def ratio(measure: Callable[[Run], float]) -> Callable[..., tuple]:
+    """The measure in the first scene over the measure in the second."""
+    return lambda first, second: (measure(first) / measure(second),)
+
+
+def bead_force(run: Run, bead: int) -> np.ndarray:
+    return observables.sensor_force(run.model, run.trajectory, bead)
+
+
+def speed_between(first: int, last: int) -> Callable[[Run], tuple]:
+    """Speed from bead first to bead last (distance: bead diameters), its amplitude at bead
+    first, and Nesterenko's speed for that amplitude (the formula takes the contact force, so
+    the largest contact force of the pulse between the two beads) in the beads' material."""
+    def measure(run: Run) -> tuple:
+        scene = run.model.scene
+        v = metrics.speed(run.time, bead_force(run, first), bead_force(run, last),
+                          (last - first) * scene.bead_diameter)
+        amplitude = metrics.dynamic(bead_force(run, first)).max()
+        f_m = metrics.dynamic(run.trajectory.contact_force_N[:, first:last].max(axis=1)).max()
+        mat = next(s.material for s in scene.chain if s.material.name == run.model.material[first])
+        return v, amplitude, hertz.solitary_wave_speed(mat.youngs_modulus, mat.poisson_ratio,
+                                                       mat.density, scene.bead_diameter, f_m)
+    return measure
+
+
+def first_rebound_leak(material: str = "ptfe") -> Callable[[Run], tuple]:
+    """metrics.first_rebound_leak of the first section of the material, with the section
+    below it and the contacts on its two interfaces, all from the model."""
+    def measure(run: Run) -> tuple:
+        soft = next(s for s in run.model.sections if s.material == material)
+        below = run.model.section_below(soft)
+        forces = run.trajectory.contact_force_N
+        return (metrics.first_rebound_leak(run.time, run.column(f"energy_{soft.label}_J"),
+                                           run.column(f"energy_{below.label}_J"),
+                                           forces[:, soft.contact_above],
+                                           forces[:, soft.contact_below]),)
+    return measure
+
+
+def late_soft_fraction(run: Run) -> float:
+    """Energy still trapped: the mean fraction of the striker's energy held in the soft
+    sections over the last quarter of the run, once the striker has left the chain (its
+    contact with bead 1 open for good); NaN if the striker is still pressing then."""
+    fraction = observables.soft_energy_fraction(run.model, run.signals)
+    touching = np.flatnonzero(run.trajectory.contact_force_N[:, 0] > 0.0)
+    start = max(3 * fraction.size // 4, int(touching[-1]) + 1 if touching.size else 0)
+    return float(fraction[start:].mean()) if start < fraction.size else float("nan")
+
+
+US = 1e6  # s -> us, for showing times
+PRECOMPRESSED_VS_PLAIN = ("double_container_precompressed_solitary", "double_container_solitary")
+
+# ---- the claims ---------------------------------------------------------------------------
+
+CLAIMS = (
+    Claim(key="uniform_wall", statement="Wall force of the uniform steel chain, solitary loading",
+          paper_numerical="~20 N", scenes=("uniform_steel_solitary",), measure=each(wall_peak),
+          show=lambda v: f"{v[0]:.2f} N",
+          verdict=Near(20.0, " N", note="calibrated: the drop height was chosen to give it")),
+    Claim(key="single_wall",
+          statement="Wall force of the single container (first and largest pulse)",
+          paper_numerical="6.7 N", scenes=("single_container_solitary",), measure=each(wall_peak),
+          show=lambda v: f"{v[0]:.2f} N", verdict=Near(6.7, " N")),
+    Claim(key="uniform_over_single",
+          statement="Single container reduces the wall force vs uniform steel",
+          paper_numerical="~3x", paper_experimental="~5x",
+          scenes=("uniform_steel_solitary", "single_container_solitary"),
+          measure=ratio(wall_peak), show=lambda v: f"{v[0]:.2f}x", verdict=Near(3.0, "x")),
+    Claim(key="single_over_double", statement="Double container reduces it further vs the single",
+          paper_numerical="3.4x", paper_experimental="2.4x",
+          scenes=("single_container_solitary", "double_container_solitary"),
+          measure=ratio(wall_peak), show=lambda v: f"{v[0]:.2f}x", verdict=Near(3.4, "x")),
+    Claim(key="uniform_over_double", statement="Double container vs uniform steel chain",
+          paper_numerical="~10x", scenes=("uniform_steel_solitary", "double_container_solitary"),
+          measure=ratio(wall_peak), show=lambda v: f"{v[0]:.2f}x", verdict=Near(10.0, "x")),
+    Claim(key="first_rebound_leak",
+          statement="Energy leaked by the single container's PTFE at the first rebound",
+          paper_numerical="~28%", scenes=("single_container_solitary",),
+          measure=first_rebound_leak("ptfe"), show=lambda v: f"{v[0]:.1%}",
+          verdict=Near(28.0, " %", scale=100.0)),
+    Claim(key="incident_length",
+          statement="Length of the incident solitary pulse (top sensor, single container)",
+          paper_experimental="~40 us", scenes=("single_container_solitary",),
+          measure=each(on_signal("top_N", metrics.pulse_width)),
+          show=lambda v: f"{v[0] * US:.1f} us", verdict=Near(40.0, " us", scale=US)),
+    Claim(key="incident_amplitude",
+          statement="Amplitude of the incident pulse (top sensor, single container)",
+          paper_experimental="~8 N", scenes=("single_container_solitary",),
+          measure=each(on_signal("top_N", lambda t, f: metrics.dynamic(f).max())),
+          show=lambda v: f"{v[0]:.2f} N", verdict=Near(8.0, " N")),
+    Claim(key="double_train",
+          statement="Train reaching the wall of the double container lasts over 1000 us",
+          paper_experimental="> 1000 us", scenes=("double_container_solitary",),
+          measure=each(on_signal("wall_N", metrics.train_duration)),
+          show=lambda v: f"{v[0] * US:.0f} us",
+          verdict=Direction(lambda v: v[0] > 1e-3, "longer than 1000 us", "shorter than 1000 us")),
+    Claim(key="steel_speed",
+          statement="Solitary wave speed in the steel section (single container, beads 4 to 10)",
+          paper_experimental="357 m/s", scenes=("single_container_solitary",),
+          measure=speed_between(4, 10),
+          show=lambda v: f"{v[0]:.0f} m/s at {v[1]:.2f} N (formula: {v[2]:.0f} m/s)",
+          verdict=Near(357.0, " m/s")),
+    Claim(key="ptfe_speed",
+          statement="Signal speed in the PTFE section (single container, beads 13 to 20)",
+          paper_experimental="137.4 m/s", scenes=("single_container_solitary",),
+          measure=speed_between(13, 20),
+          show=lambda v: f"{v[0]:.0f} m/s at {v[1]:.2f} N (formula: {v[2]:.0f} m/s)",
+          verdict=Near(137.4, " m/s")),
+    Claim(key="double_traps_longer",
+          statement="The double container keeps the energy trapped longer than the single "
+                    "(late energy in PTFE / striker energy)",
+          scenes=("double_container_solitary", "single_container_solitary"),
+          measure=each(late_soft_fraction), show=lambda v: f"double {v[0]:.1%}, single {v[1]:.1%}",
+          verdict=Direction(lambda v: v[0] > v[1], "the double container holds more",
+                            "the single container holds as much or more")),
+    Claim(key="shock_transformer",
+          statement="Under shock the soft sections transform rather than trap "
+                    "(late energy in PTFE / striker energy, double container)",
+          scenes=("double_container_shock", "double_container_solitary"),
+          measure=each(late_soft_fraction), show=lambda v: f"shock {v[0]:.1%}, solitary {v[1]:.1%}",
+          verdict=Direction(lambda v: v[0] < 0.5 * v[1],
+                            "shock leaves less than half the solitary fraction trapped",
+                            "shock leaves a comparable fraction trapped")),
+    Claim(key="shock_rise",
+          statement="Double container drastically lengthens the wall's ramp (rise) time under shock",
+          scenes=("double_container_shock", "uniform_steel_shock"),
+          measure=each(on_signal("wall_N", metrics.rise_time)),
+          show=lambda v: f"double {v[0] * US:.0f} us, uniform {v[1] * US:.0f} us",
+          verdict=Direction(lambda v: v[0] > 3 * v[1], "over 3x longer", "not 3x longer")),
+    Claim(key="alternating_worse",
+          statement="The alternating chain protects the wall worse than the double container "
+                    "(shock wall peak)",
+          scenes=("alternating_shock", "double_container_shock"), measure=each(wall_peak),
+          show=lambda v: f"alternating {v[0]:.1f} N, double {v[1]:.1f} N",
+          verdict=Direction(lambda v: v[0] > v[1], "higher wall peak in the alternating chain",
+                            "the alternating chain gives the lower wall peak")),
+    Claim(key="alternating_no_reflections",
+          statement="The alternating chain responds as a homogenised chain without reflected "
+                    "pulses (pulses at the top sensor, solitary)",
+          scenes=("alternating_solitary", "double_container_solitary"),
+          measure=each(on_signal("top_N", metrics.pulse_count)),
+          show=lambda v: f"alternating {v[0]:.0f}, double {v[1]:.0f}",
+          verdict=Direction(lambda v: v[0] < v[1], "fewer pulses at the top sensor",
+                            "as many reflected pulses or more")),
+    Claim(key="precompression_impulse",
+          statement="Precompression (2.38 N) reduces the force impulse on the wall "
+                    "(double container, solitary)",
+          scenes=PRECOMPRESSED_VS_PLAIN,
+          measure=each(on_signal("wall_N", metrics.impulse)),
+          show=lambda v: f"{v[0] * 1e3:.3f} vs {v[1] * 1e3:.3f} mN s",
+          verdict=Direction(lambda v: v[0] < v[1], "smaller impulse with precompression",
+                            "no smaller impulse")),
+    Claim(key="precompression_pulses",
+          statement="Precompression splits the wall signal into more separate pulses",
+          scenes=PRECOMPRESSED_VS_PLAIN,
+          measure=each(on_signal("wall_N", metrics.pulse_count)),
+          show=lambda v: f"{v[0]:.0f} vs {v[1]:.0f} pulses",
+          verdict=Direction(lambda v: v[0] > v[1], "more pulses", "not more pulses")),
+    Claim(key="precompression_speed",
+          statement="Precompression speeds up the signal (arrival at the wall)",
+          scenes=PRECOMPRESSED_VS_PLAIN,
+          measure=each(on_signal("wall_N", metrics.arrival_time)),
+          show=lambda v: f"{v[0] * US:.0f} vs {v[1] * US:.0f} us",
+          verdict=Direction(lambda v: v[0] < v[1], "earlier arrival", "no earlier arrival")),
+    Claim(key="precompression_reflections",
+          statement="Precompression creates multiple reflected pulses at the top sensor",
+          scenes=PRECOMPRESSED_VS_PLAIN,
+          measure=each(on_signal("top_N", metrics.pulse_count)),
+          show=lambda v: f"{v[0]:.0f} vs {v[1]:.0f} pulses",
+          verdict=Direction(lambda v: v[0] > v[1], "more pulses", "not more pulses")),
+    Claim(key="precompression_peak", statement="Precompression reduces the wall force (wall peak)",
+          scenes=PRECOMPRESSED_VS_PLAIN,
+          measure=each(wall_peak), show=lambda v: f"{v[0]:.2f} vs {v[1]:.2f} N",
+          verdict=Direction(lambda v: v[0] < v[1], "lower peak", "the peak is not lower")),
+    Claim(key="gravity_weak",
+          statement="Gravity has a weak effect at these amplitudes (single container wall peak "
+                    "with and without gravity)",
+          scenes=("single_container_solitary", "single_container_solitary_no_gravity"),
+          measure=each(wall_peak), show=lambda v: f"{v[0]:.2f} vs {v[1]:.2f} N ({v[0] / v[1] - 1:+.0%})",
+          verdict=Direction(lambda v: abs(v[0] / v[1] - 1) < 0.10, "under 10 % change",
+                            "gravity changes the wall peak by 10 % or more")),
+)
+
+
+def measure(claim: Claim, runs: RunSource, engine: str) -> tuple[float, ...]:
+    """The claim's numbers on one engine's runs of its scenes."""
+    return tuple(float(x) for x in claim.measure(*(run_of(runs, s, engine) for s in claim.scenes)))
+
+
+def evaluate(runs: RunSource, available: set[str], horizons: dict[str, float] | None = None
+             ) -> list[dict]:
+    """Rows of the claims table for the claims whose scenes are all in ``available``.
+
+    ``horizons`` maps a chaotic scene to its predictability horizon (s, analysis.measure.compare):
+    a claim using such a scene says so, since its values past the horizon are one sample
+    of a chaotic evolution, and the two codes may then differ."""
+    horizons = horizons or {}
+    rows = []
+    for claim in CLAIMS:
+        if not set(claim.scenes) <= available:
+            continue
+        values = {e: measure(claim, runs, e) for e in ENGINES}
+        verdicts = {e: claim.verdict(values[e]) for e in ENGINES}
+        verdict = verdicts["lammps"]
+        if verdicts["reference"] != verdict:
+            verdict += f" (reference: {verdicts['reference']})"
+        chaotic = [f"{s} after {horizons[s] * 1e3:.2f} ms" for s in claim.scenes if s in horizons]
+        if chaotic:
+            verdict += "; chaotic: " + ", ".join(chaotic)
+        rows.append({"key": claim.key, "claim": claim.statement,
+                     "paper_numerical": claim.paper_numerical or "-",
+                     "paper_experimental": claim.paper_experimental or "-",
+                     "reference": claim.show(values["reference"]),
+                     "lammps": claim.show(values["lammps"]), "verdict": verdict,
+                     "values": {e: list(v) for e, v in values.items()}})
+    return rows

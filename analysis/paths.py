@@ -1,0 +1,86 @@
+"""Where things are: the one place that knows the project's folders and file names.
+
+Inputs live in the repository (``REPO``); outputs under a results root (``results/`` in
+the pipeline), laid out as
+
+    <root>/<scene>/<run>/trajectory.npz, signals.csv, summary.json
+    <root>/<scene>/lammps/run/in.lammps, chain.data, log.lammps, atoms.dump, contacts.dump
+    <root>/<scene>/comparison.json
+    <root>/<scene>/figures/<name>.png|.pdf
+    <root>/figures/<name>.png|.pdf                 (figures across scenes)
+    <root>/report.md, <root>/claims.json
+    <root>/logs/<scene>/<step>.log
+
+A *run* is one engine's integration of a scene: ``reference``, ``lammps``, or
+``perturbed`` (the reference with the striker's speed perturbed, analysis.measure.compare).
+Every function takes and returns path-like strings or Paths; given Snakemake wildcards
+("{scene}") it returns the pattern, so the Snakefile and the Python code name the same files.
+"""
+
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+INPUTS = REPO / "inputs"
+SCHEMAS = INPUTS / "schemas"
+MATERIALS = INPUTS / "materials.yaml"
+SCENES = INPUTS / "scenes"
+TEMPLATES = REPO / "templates"
+
+RUNS = ("reference", "perturbed", "lammps")
+
+# Files of a LAMMPS work folder.
+LAMMPS_INPUT, LAMMPS_DATA, LAMMPS_LOG = "in.lammps", "chain.data", "log.lammps"
+ATOMS_DUMP, CONTACTS_DUMP = "atoms.dump", "contacts.dump"
+
+
+def scene_file(name: str, scenes_dir=SCENES) -> Path:
+    return Path(scenes_dir) / f"{name}.yaml"
+
+
+def run_dir(root, scene: str, run: str) -> Path:
+    return Path(root) / scene / run
+
+
+def trajectory(root, scene: str, run: str) -> Path:
+    return run_dir(root, scene, run) / "trajectory.npz"
+
+
+def signals(root, scene: str, run: str) -> Path:
+    return run_dir(root, scene, run) / "signals.csv"
+
+
+def summary(root, scene: str, run: str) -> Path:
+    return run_dir(root, scene, run) / "summary.json"
+
+
+def lammps_dir(root, scene: str) -> Path:
+    """The LAMMPS work folder of a scene: input, data, log and dumps."""
+    return run_dir(root, scene, "lammps") / "run"
+
+
+def lammps_file(root, scene: str, name: str) -> Path:
+    return lammps_dir(root, scene) / name
+
+
+def comparison(root, scene: str) -> Path:
+    return Path(root) / scene / "comparison.json"
+
+
+def scene_figure(root, scene: str, name: str, ext: str) -> Path:
+    return Path(root) / scene / "figures" / f"{name}.{ext}"
+
+
+def summary_figure(root, name: str, ext: str) -> Path:
+    return Path(root) / "figures" / f"{name}.{ext}"
+
+
+def report(root) -> Path:
+    return Path(root) / "report.md"
+
+
+def claims(root) -> Path:
+    return Path(root) / "claims.json"
+
+
+def log(root, step: str, scene: str | None = None) -> Path:
+    return Path(root) / "logs" / (f"{scene}/{step}.log" if scene else f"{step}.log")

@@ -1,0 +1,1 @@
+"""Inputs: scene files and materials, read and validated against the closed schemas."""

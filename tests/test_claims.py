@@ -1,0 +1,98 @@
+"""The claims as data: verdict rules on stub values, the measures on stub runs, and claims
+measured end to end on a paper scene in both engines."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis import api
+from analysis.measure import metrics
+from analysis.measure.runs import MemoryRuns
+from analysis.paper import claims
+from analysis.paper.claims import CLAIMS, Direction, Near
+from analysis.paths import SCENES
+
+
+@pytest.mark.parametrize("value,band", [(1.05, "agrees"), (0.91, "agrees"), (1.25, "close"),
+                                        (0.75, "close"), (1.31, "differs"), (0.5, "differs")])
+def test_near_bands(value, band):
+    assert Near(1.0, " N")((value,)).startswith(f"{band} (")
+
+
+def test_near_words_scale_and_note():
+    verdict = Near(28.0, " %", scale=100.0, note="calibrated")((0.25,))
+    assert verdict == "close (11% below the paper's 28 %); calibrated"
+
+
+def test_direction():
+    rule = Direction(lambda v: v[0] > v[1], "more", "not more")
+    assert rule((2, 1)) == "agrees: more" and rule((1, 2)) == "does not agree: not more"
+
+
+def test_every_claim_names_existing_scenes_once():
+    keys = [c.key for c in CLAIMS]
+    assert len(keys) == len(set(keys))
+    for claim in CLAIMS:
+        assert len(claim.scenes) == len(set(claim.scenes)), claim.key
+        for scene in claim.scenes:
+            assert (SCENES / f"{scene}.yaml").exists(), (claim.key, scene)
+
+
+class StubRuns:
+    """A run source whose every signal is one pulse of a given height per scene."""
+
+    def __init__(self, heights: dict[str, dict[str, float]], model):
+        self.heights, self._model = heights, model
+
+    def model(self, scene):
+        return self._model
+
+    def trajectory(self, scene, engine):
+        return None
+
+    def signals(self, scene, engine):
+        t = np.linspace(0.0, 1e-3, 1001)
+        wall = 1.0 + self.heights[scene][engine] * np.exp(-(((t - 5e-4) / 2e-5) ** 2))
+        return pd.DataFrame({"time_s": t, "wall_N": wall})
+
+
+def test_evaluate_on_stub_runs_gives_rows_with_both_engines_and_the_chaos_note(make_model):
+    scenes = ("alternating_shock", "double_container_shock")
+    runs = StubRuns({"alternating_shock": {"reference": 18.0, "lammps": 18.0},
+                     "double_container_shock": {"reference": 35.0, "lammps": 10.0}}, make_model())
+    rows = claims.evaluate(runs, set(scenes), horizons={"double_container_shock": 2.5e-3})
+    assert [r["key"] for r in rows] == ["alternating_worse"]  # the only claim on these scenes
+    row = rows[0]
+    assert row["values"]["reference"] == pytest.approx([18.0, 35.0], rel=1e-9)
+    assert row["verdict"] == ("agrees: higher wall peak in the alternating chain (reference: "
+                              "does not agree: the alternating chain gives the lower wall peak)"
+                              "; chaotic: double_container_shock after 2.50 ms")
+
+
+def test_claims_without_their_scenes_are_left_out(make_model):
+    assert claims.evaluate(StubRuns({}, make_model()), set()) == []
+
+
+@pytest.mark.lammps
+def test_single_container_claims_end_to_end_in_both_engines(tmp_path):
+    """The paper's single container, run in both engines in memory (2 ms), measured by the
+    claims: the leak's contacts come from the model's sections, and equal the PTFE section's
+    interfaces counted by hand (beads 12-21: contacts 11 and 21)."""
+    runs = MemoryRuns()
+    for engine in ("reference", "lammps"):
+        run = api.simulate(SCENES / "single_container_solitary.yaml", engine=engine,
+                           workdir=tmp_path / engine)
+        runs.add(run.model, run.trajectory)
+    rows = {r["key"]: r for r in claims.evaluate(runs, {"single_container_solitary"})}
+    assert {"single_wall", "first_rebound_leak", "steel_speed"} <= rows.keys()
+    # Same model, same dt: the two engines agree to round-off (1e-9 covers 2e5 steps).
+    for row in rows.values():
+        np.testing.assert_allclose(row["values"]["lammps"], row["values"]["reference"], rtol=1e-9)
+    assert rows["single_wall"]["verdict"].startswith("agrees")
+    soft = next(s for s in run.model.sections if s.material == "ptfe")
+    assert (soft.contact_above, soft.contact_below) == (11, 21)
+    forces = run.trajectory.contact_force_N
+    by_hand = metrics.first_rebound_leak(run.time, run.column("energy_ptfe_1_J"),
+                                         run.column("energy_steel316_2_J"), forces[:, 11],
+                                         forces[:, 21])
+    assert rows["first_rebound_leak"]["values"]["lammps"][0] == pytest.approx(by_hand, rel=1e-9)
