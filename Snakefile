@@ -6,6 +6,7 @@
 # inputs are the files its step imports (analysis.pipeline.dependencies), so editing a
 # module reruns exactly the rules that use it.
 
+import re
 import sys
 from pathlib import Path
 
@@ -22,7 +23,16 @@ configfile: "inputs/pipeline.yaml"
 
 
 R = "results"  # the results root (also spelled in the shell commands, as Snakemake's lint asks)
-ALL_SCENES = sorted(p.stem for p in Path("inputs/scenes").glob("*.yaml"))
+NAME = re.compile(r"[A-Za-z0-9_.-]+")  # a scene's file stem: the scene wildcard's pattern
+ALL_SCENES, BAD_NAMES = [], []
+for p in sorted(Path("inputs/scenes").glob("*.yaml")):
+    (ALL_SCENES if NAME.fullmatch(p.stem) else BAD_NAMES).append(p.stem)
+for stem in BAD_NAMES:  # reported by name and left out; the other scenes still run
+    print(
+        f"error: inputs/scenes/{stem}.yaml: name: the file name has characters outside "
+        "[A-Za-z0-9_.-]; fix: rename the file (and its name key); this scene is not run",
+        file=sys.stderr,
+    )
 try:
     validate(config, "pipeline.schema.json", "inputs/pipeline.yaml")
     SCENES = ALL_SCENES if config["scenes"] == "all" else list(config["scenes"])
@@ -57,7 +67,7 @@ def lammps_file(name):
 
 
 wildcard_constraints:
-    scene=r"[A-Za-z0-9_.-]+",
+    scene=NAME.pattern,
     run="|".join(paths.RUNS),
 
 

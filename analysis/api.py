@@ -21,7 +21,10 @@ def simulate(scene, engine: str = "reference", workdir=None, timestep=None, dura
     """Run a scene (a path, or a Scene of analysis.setup.scenes) in one engine, in memory.
 
     LAMMPS writes its files into workdir (a temporary folder, removed after, if None)."""
-    scene = steps.load_scene(scene, timestep, duration) if isinstance(scene, str | Path) else scene
+    if isinstance(scene, str | Path):
+        scene = steps.load_scene(scene, timestep, duration)
+    elif timestep is not None or duration is not None:
+        scene = scene.with_run(timestep=timestep, duration=duration)
     model = chain.build(scene)
     if engine == "lammps" and workdir is None:
         with tempfile.TemporaryDirectory() as tmp:

@@ -8,11 +8,14 @@ the engine's own error text.
 
 import argparse
 import json
+import math
 import os
+import signal
 import sys
 
+from analysis import paths
 from analysis.engines.trajectory import ENGINES
-from analysis.errors import EngineError, InputError
+from analysis.errors import EngineError, InputError, RunError
 from analysis.pipeline import steps
 
 RECORD_MODULES = "ANALYSIS_RECORD_MODULES"  # folder: each command writes the modules it imported
@@ -23,7 +26,8 @@ def _run(args) -> dict:
 
 
 def _simulate(args):
-    print(json.dumps(steps.simulate(args.scene, args.engine, args.out, **_run(args))))
+    print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
+                                    **_run(args))))
 
 
 def _integrate(args):
@@ -64,14 +68,24 @@ def _report(args):
 
 
 def _calibrate(args):
+    if not (math.isfinite(args.target_wall_peak) and args.target_wall_peak > 0):
+        raise InputError(args.scene, "--target-wall-peak", f"{args.target_wall_peak!r} is not a "
+                         "positive finite force", "give the target wall peak in N, e.g. 20")
     height, peak = steps.calibrate(args.scene, args.target_wall_peak)
     print(f"drop_height: {height:.6g}  # m; wall_peak_N = {peak:.4f} (target "
           f"{args.target_wall_peak:g} N, reference engine)")
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with the project's one-line errors (argparse prints usage and a second line)."""
+
+    def error(self, message):
+        self.exit(2, f"error: {self.prog}: {message}; fix: see {self.prog} --help\n")
+
+
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m analysis", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="command", required=True)
+    p = _Parser(prog="python -m analysis", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     def command(name, func, help, scene=True, run_options=False):
         c = sub.add_parser(name, help=help)
@@ -87,6 +101,8 @@ def parser() -> argparse.ArgumentParser:
                   run_options=True)
     sim.add_argument("--engine", choices=ENGINES, default="reference")
     sim.add_argument("--out", required=True, help="output folder")
+    sim.add_argument("--max-hours", type=float, default=steps.MAX_HOURS,
+                     help="refuse a run estimated to take longer (h)")
 
     integ = command("integrate", _integrate, "reference integrator: scene -> trajectory.npz",
                     run_options=True)
@@ -117,13 +133,13 @@ def parser() -> argparse.ArgumentParser:
     summ.add_argument("figure", help="a key of analysis.paper.figures.SUMMARY_FIGURES")
     summ.add_argument("--results", default="results")
     summ.add_argument("--out-dir", required=True)
-    summ.add_argument("--scenes-dir", default="inputs/scenes")
+    summ.add_argument("--scenes-dir", default=str(paths.SCENES))
     rep = command("report", _report, "claims table and cross-code report", scene=False)
     rep.add_argument("--results", default="results")
     rep.add_argument("--scenes", nargs="+", required=True)
     rep.add_argument("--figures", nargs="*", default=[])
     rep.add_argument("--out", required=True)
-    rep.add_argument("--scenes-dir", default="inputs/scenes")
+    rep.add_argument("--scenes-dir", default=str(paths.SCENES))
 
     cal = command("calibrate", _calibrate, "find the drop height giving a target wall peak")
     cal.add_argument("--target-wall-peak", type=float, required=True, help="N")
@@ -141,8 +157,15 @@ def _record_modules(command: str) -> None:
             json.dump({"step": command.replace("-", "_"), "modules": loaded}, fh)
 
 
+def _terminate(signum, frame):
+    raise KeyboardInterrupt  # so SIGTERM, like Ctrl-C, unwinds: staged outputs removed, lmp ended
+
+
 def main(argv=None) -> int:
+    """Exit status: 0 done, 1 an engine failed, 2 a user mistake, 3 a run went wrong
+    physically (its result is not trustworthy), 130 interrupted."""
     args = parser().parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         args.func(args)
         return 0
@@ -152,5 +175,12 @@ def main(argv=None) -> int:
     except EngineError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    except RunError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print("error: interrupted; nothing was written", file=sys.stderr)
+        return 130
     finally:
+        signal.signal(signal.SIGTERM, previous)
         _record_modules(args.command)

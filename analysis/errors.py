@@ -20,3 +20,8 @@ class InputError(Exception):
 
 class EngineError(RuntimeError):
     """A simulation engine failed; the message carries the engine's own error text."""
+
+
+class RunError(RuntimeError):
+    """A run went wrong physically (NaN, bodies passing each other, energy not conserved):
+    its result cannot be trusted. The message names the scene, the time and the contact."""

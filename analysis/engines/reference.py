@@ -4,10 +4,12 @@ Independent of LAMMPS, it exists to check it. The state is a few arrays (SI unit
 z (m) and v (m/s) of every body, f (N) the force on every body. One step is the
 velocity-Verlet update of Swope et al., J. Chem. Phys. 76, 637 (1982), the same scheme
 as LAMMPS' fix nve:  v += dt/2 f/m;  z += dt v;  f = F(z);  v += dt/2 f/m.
-The whole time loop runs in one numba-compiled function (cached on disk): no Python per step.
+The time loop runs in a numba-compiled function (cached on disk), in chunks of
+CHUNK_STEPS steps: no Python per step.
 """
 
 import time
+from collections.abc import Callable
 from functools import cache
 
 import numpy as np
@@ -45,19 +47,20 @@ def _forces(z, contact_length, k, has_wall, k_wall, bottom_radius, has_body_forc
 
 
 @njit(cache=True)
-def _integrate(z, v, mass, radius, k, has_wall, k_wall, has_body_force, body_force,
-               dt, n_samples, steps_per_sample, out_z, out_v, out_fc, out_fw):
-    """Advance (z, v) in place; record state and forces every steps_per_sample steps."""
+def _integrate(z, v, f, fc, mass, radius, k, has_wall, k_wall, has_body_force, body_force,
+               dt, first, stop, steps_per_sample, out_z, out_v, out_fc, out_fw):
+    """Advance (z, v) in place, with f and fc the forces of the current state, recording
+    samples first..stop-1 (steps_per_sample steps apart); sample 0 is the initial state."""
     n = z.size
-    f = np.empty(n)
-    fc = np.empty(n - 1)
     half_dt_over_m = 0.5 * dt / mass
     contact_length = radius[:-1] + radius[1:]
     bottom = radius[n - 1]
     wall = _forces(z, contact_length, k, has_wall, k_wall, bottom, has_body_force, body_force,
                    f, fc)
-    out_z[0], out_v[0], out_fc[0], out_fw[0] = z, v, fc, wall
-    for s in range(1, n_samples):
+    if first == 0:
+        out_z[0], out_v[0], out_fc[0], out_fw[0] = z, v, fc, wall
+        first = 1
+    for s in range(first, stop):
         for _ in range(steps_per_sample):
             for i in range(n):
                 v[i] += half_dt_over_m[i] * f[i]
@@ -74,12 +77,21 @@ def _load_kernel() -> None:
     """Call the kernel once on a 2-body problem of the same types, so numba loads (or
     compiles) it before the timed run: wall_clock_s then measures the integration alone."""
     two, one = np.ones(2), np.ones(1)
-    _integrate(two.copy(), two.copy(), two, two, one, False, 0.0, False, two, 1e-9, 1, 1,
-               np.empty((1, 2)), np.empty((1, 2)), np.empty((1, 1)), np.empty(1))
+    _integrate(two.copy(), two.copy(), np.zeros(2), np.zeros(1), two, two, one, False, 0.0, False,
+               two, 1e-9, 0, 1, 1, np.empty((1, 2)), np.empty((1, 2)), np.empty((1, 1)),
+               np.empty(1))
 
 
-def simulate(model: ChainModel) -> Trajectory:
-    """Integrate the model over its scene's run; samples every output interval."""
+CHUNK_STEPS = 2_000_000  # steps between returns to Python (~0.15 s): Ctrl-C, checks, progress
+
+
+def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | None = None
+             ) -> Trajectory:
+    """Integrate the model over its scene's run; samples every output interval.
+
+    The loop returns to Python every CHUNK_STEPS steps (so Ctrl-C stops it within a fraction
+    of a second) and calls on_chunk(trajectory so far, index of its first new sample): a
+    check that raises stops the run there."""
     run = model.scene.run
     n_samples = run.steps // run.steps_per_output + 1
     n = model.n_bodies
@@ -87,16 +99,29 @@ def simulate(model: ChainModel) -> Trajectory:
     out_fc, out_fw = np.empty((n_samples, n - 1)), np.empty(n_samples)
     wall = model.wall
     body_force = model.body_force()
-    args = (model.position.copy(), model.velocity.copy(), model.mass, model.radius,
-            model.contact_stiffness, wall is not None, wall.stiffness if wall else 0.0,
-            body_force is not None, body_force if body_force is not None else np.zeros(n),
-            run.timestep, n_samples, run.steps_per_output, out_z, out_v, out_fc, out_fw)
-    _load_kernel()
-    start = time.perf_counter()
-    _integrate(*args)
-    elapsed = time.perf_counter() - start
+    z, v, f, fc = model.position.copy(), model.velocity.copy(), np.zeros(n), np.zeros(n - 1)
+    fixed = (model.mass, model.radius, model.contact_stiffness, wall is not None,
+             wall.stiffness if wall else 0.0, body_force is not None,
+             body_force if body_force is not None else np.zeros(n), run.timestep)
     steps = np.arange(n_samples) * run.steps_per_output
-    return Trajectory(engine="reference", time_s=steps * run.timestep,
-                      position_m=out_z, velocity_m_s=out_v, contact_force_N=out_fc,
-                      wall_force_N=out_fw, timestep_s=run.timestep,
-                      steps=int(steps[-1]), wall_clock_s=elapsed)
+    per_chunk = max(1, CHUNK_STEPS // run.steps_per_output)
+
+    def so_far(stop, elapsed):
+        return Trajectory(engine="reference", time_s=steps[:stop] * run.timestep,
+                          position_m=out_z[:stop], velocity_m_s=out_v[:stop],
+                          contact_force_N=out_fc[:stop], wall_force_N=out_fw[:stop],
+                          timestep_s=run.timestep, steps=int(steps[stop - 1]),
+                          wall_clock_s=elapsed)
+
+    _load_kernel()
+    elapsed, first = 0.0, 0
+    while first < n_samples:
+        stop = min(n_samples, first + per_chunk)
+        start = time.perf_counter()
+        _integrate(z, v, f, fc, *fixed, first, stop, run.steps_per_output,
+                   out_z, out_v, out_fc, out_fw)
+        elapsed += time.perf_counter() - start
+        if on_chunk is not None:
+            on_chunk(so_far(stop, elapsed), first)
+        first = stop
+    return so_far(n_samples, elapsed)

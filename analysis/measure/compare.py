@@ -32,9 +32,9 @@ def force_columns(table: pd.DataFrame) -> list[str]:
 
 
 def predictability_horizon(reference: pd.DataFrame, perturbed: pd.DataFrame) -> float:
-    """The last sample time (s) at which the perturbed reference still agrees with the
-    reference to within DEPARTURE of every force signal's peak (t = 0 if it departs at the
-    first sample after it); the run's end if it never departs."""
+    """The time (s) of the last sample before the perturbed reference first departs from the
+    reference by more than DEPARTURE of a force signal's peak (t = 0 if it departs at once);
+    the run's end if it never departs."""
     t = reference["time_s"].to_numpy()
     first = t.size
     for column in force_columns(reference):

@@ -44,17 +44,18 @@ def run_of(source: RunSource, scene: str, engine: str) -> Run:
 
 @dataclass
 class MemoryRuns:
-    """Runs held in memory: add(model, trajectory) per scene and engine."""
+    """Runs held in memory: add(model, trajectory[, run]) per scene and run (the run's name
+    defaults to the trajectory's engine; give "perturbed" for a perturbed reference)."""
 
     models: dict[str, ChainModel] = field(default_factory=dict)
     trajectories: dict[tuple[str, str], Trajectory] = field(default_factory=dict)
     tables: dict[tuple[str, str], pd.DataFrame] = field(default_factory=dict)
 
-    def add(self, model: ChainModel, traj: Trajectory) -> None:
-        name = model.scene.name
+    def add(self, model: ChainModel, traj: Trajectory, run: str | None = None) -> None:
+        name, run = model.scene.name, run or traj.engine
         self.models[name] = model
-        self.trajectories[name, traj.engine] = traj
-        self.tables[name, traj.engine] = observables.signals(model, traj)
+        self.trajectories[name, run] = traj
+        self.tables[name, run] = observables.signals(model, traj)
 
     def model(self, scene: str) -> ChainModel:
         return self.models[scene]

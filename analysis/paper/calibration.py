@@ -4,6 +4,7 @@ import math
 from dataclasses import replace
 
 from analysis.engines import reference
+from analysis.errors import InputError
 from analysis.measure import observables
 from analysis.model import chain
 from analysis.setup.scenes import Scene, impact_speed
@@ -24,7 +25,9 @@ def calibrate_drop_height(scene: Scene, target_peak: float, rel_tol: float = 1e-
     goes as v^(6/5), Nesterenko 2001 eq. 1.2.40), so bisection on log h converges."""
     lo, hi = 1e-6, 1.0
     if not wall_peak_at(scene, lo) < target_peak < wall_peak_at(scene, hi):
-        raise ValueError(f"target {target_peak} N is outside the peaks of heights {lo}..{hi} m")
+        raise InputError(scene.path, "--target-wall-peak", f"{target_peak:g} N is outside the "
+                         f"wall peaks of drop heights {lo:g}..{hi:g} m",
+                         "give a target the striker can reach from 1 um to 1 m")
     while hi / lo > 1.0 + rel_tol:
         mid = math.sqrt(lo * hi)
         if wall_peak_at(scene, mid) < target_peak:

@@ -14,6 +14,8 @@ rule exactly the code it depends on.
 """
 
 import json
+import os
+import sys
 from pathlib import Path
 
 from analysis import paths
@@ -29,61 +31,171 @@ def load_scene(scene_path, timestep: float | None = None, duration: float | None
     return scene
 
 
-def run_engine(model, engine: str, workdir=None):
+MAX_HOURS = 1.0  # a run estimated to take longer is refused unless --max-hours allows it
+
+
+def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key="run.timestep"):
+    """The scene's model, once the timestep guard and the cost estimate accept it.
+
+    Refused (InputError, before anything is written): a run estimated to need more memory
+    than the machine has free or more than max_hours (analysis.engines.cost), or a timestep
+    beyond the accurate range of analysis.model.limits."""
+    import psutil
+
+    from analysis.engines import cost
+    from analysis.errors import InputError
+    from analysis.model import chain, limits
+    need, free = cost.memory_bytes(scene, engine), psutil.virtual_memory().available
+    if need > free:
+        raise InputError(scene.path, "run", f"the run needs about {need / 2**30:.3g} GiB, "
+                         f"{free / 2**30:.1f} GiB are free", "shorten run.duration, lengthen "
+                         "run.output_interval or use fewer beads")
+    hours = cost.seconds(scene, engine) / 3600.0
+    if hours > max_hours:
+        raise InputError(scene.path, "run", f"the run would take about {hours:.3g} h "
+                         f"({scene.run.steps:.3g} steps of {scene.bead_count + 1} bodies), over "
+                         f"the limit of {max_hours:g} h", "shorten run.duration, or allow it "
+                         "with --max-hours")
+    model = chain.build(scene)  # after the estimates: a huge chain is refused before it is built
+    dt, limit = scene.run.timestep, limits.accurate_timestep(model)
+    if dt > limit:
+        stable = limits.stable_timestep(model)
+        what = "unstable" if dt > stable else "outside the accurate range"
+        raise InputError(scene.path, timestep_key,
+                         f"timestep {dt:g} s is {what} for this scene (stable up to "
+                         f"{stable:.3g} s at its largest force, accurate up to {limit:.3g} s)",
+                         f"use --timestep {limit:.2g} or smaller")
+    return model
+
+
+def run_reference(model, check: bool = True):
+    """The reference trajectory, checked as it goes by analysis.measure.health (RunError)."""
+    from analysis.engines import reference
+    from analysis.measure import health
+    return reference.simulate(model, on_chunk=(lambda traj, first: health.check(
+        model, traj, first)) if check else None)
+
+
+def run_lammps_engine(model, workdir, check: bool = True):
+    """Render, run and parse LAMMPS in workdir; the finished run checked by health."""
+    from analysis.engines.lammps import dumps, render, run
+    from analysis.measure import health
+    render.render(model, workdir)
+    run.run(workdir)
+    traj = dumps.parse(model, workdir)
+    if check:
+        health.check(model, traj)
+    return traj
+
+
+def run_engine(model, engine: str, workdir=None, check: bool = True):
     """Trajectory of the model in one engine; LAMMPS keeps its files in workdir (required)."""
     from analysis.engines.trajectory import ENGINES
     if engine == "reference":
-        from analysis.engines import reference
-        return reference.simulate(model)
+        return run_reference(model, check)
     if engine == "lammps":
-        from analysis.engines.lammps import dumps, render, run
-        render.render(model, workdir)
-        run.run(workdir)
-        return dumps.parse(model, workdir)
+        return run_lammps_engine(model, workdir, check)
     raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
+
+
+def warnings_of(model, traj, horizon: float | None, peak_time: float) -> list[str]:
+    """What the summary says the user cannot take at face value."""
+    from analysis.measure import health
+    from analysis.model import limits
+    found = limits.timestep_warnings(model) + health.overlap_warnings(model, traj)
+    if horizon is not None and peak_time > horizon:
+        found.append(f"the wall peak at {peak_time * 1e3:.4g} ms comes after the predictability "
+                     f"horizon ({horizon * 1e3:.4g} ms): the scene is chaotic there, and a tiny "
+                     "change of the striker's speed moves the peak; only an ensemble of runs "
+                     "gives a number to report")
+    return found
+
+
+def predictability_horizon(model, reference_traj) -> float:
+    """The horizon (s) of the model from its reference run and a twin with the striker's
+    speed scaled by 1 + PERTURBATION (analysis.measure.compare)."""
+    from analysis.engines import reference
+    from analysis.measure import compare, observables
+    from analysis.model import chain
+    from analysis.setup import scenes
+    twin_model = chain.build(scenes.with_striker_speed_scaled(model.scene,
+                                                              1.0 + compare.PERTURBATION))
+    twin = reference.simulate(twin_model)
+    return compare.predictability_horizon(observables.signals(model, reference_traj),
+                                          observables.signals(twin_model, twin))
 
 
 def save_trajectory(traj, path) -> None:
     atomic_write(path, traj.save)
 
 
-def write_signals(model, traj, out) -> dict:
-    """Write out/signals.csv and out/summary.json from a trajectory; return the summary."""
+def write_signals(model, traj, out, extra: dict | None = None) -> dict:
+    """Write out/signals.csv and out/summary.json (with extra keys) from a trajectory;
+    return the summary."""
     from analysis.measure import observables
     table = observables.signals(model, traj)
-    summary = observables.summary(model, traj, table)
+    summary = {**observables.summary(model, traj, table), **(extra or {})}
     atomic_write(Path(out) / "signals.csv",
                  lambda p: table.to_csv(p, index=False, float_format="%.17g"))
     write_json(Path(out) / "summary.json", summary)
     return summary
 
 
-def simulate(scene_path, engine: str, out, timestep=None, duration=None) -> dict:
-    """Simulate the scene; write out/trajectory.npz, out/signals.csv and out/summary.json
-    (and, for LAMMPS, its input, data, log and dumps in out/run/)."""
-    from analysis.model import chain
-    model = chain.build(load_scene(scene_path, timestep, duration))  # a bad scene leaves nothing
+def output_folder(out, key: str = "--out") -> Path:
+    """out as a folder simulate may replace: not a file, in a writable place."""
+    from analysis.errors import InputError
     out = Path(out)
-    traj = run_engine(model, engine, out / "run")
-    save_trajectory(traj, out / "trajectory.npz")
-    return write_signals(model, traj, out)
+    if out.exists() and not out.is_dir():
+        raise InputError(out, key, "is a file, not a folder", "give a folder name")
+    parent = next((p for p in (out.parent, *out.parent.parents) if p.exists()), Path("."))
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(out, key, f"cannot write in {parent}", "give a folder you can write in")
+    return out
+
+
+def simulate(scene_path, engine: str, out, timestep=None, duration=None,
+             max_hours: float = MAX_HOURS) -> dict:
+    """Simulate the scene; write out/trajectory.npz, out/signals.csv and out/summary.json
+    (and, for LAMMPS, its input, data, log and dumps in out/run/).
+
+    All files are written into a folder beside out that replaces it only when complete
+    (files.staged_dir). The summary carries the predictability horizon (from a reference
+    twin run with the striker's speed perturbed) and a list of warnings, each also printed
+    to stderr."""
+    from analysis.files import staged_dir
+    from analysis.measure import health, observables
+    key = "--timestep" if timestep is not None else "run.timestep"
+    scene = load_scene(scene_path, timestep, duration)
+    model = checked_model(scene, engine, max_hours, key)  # a refused run leaves nothing
+    out = output_folder(out)
+    with staged_dir(out) as tmp:
+        traj = run_engine(model, engine, tmp / "run")
+        reference_traj = traj if engine == "reference" else run_reference(model)
+        horizon = predictability_horizon(model, reference_traj)
+        table = observables.signals(model, traj)
+        found = warnings_of(model, traj, horizon, observables.wall_peak(table)[1])
+        overlap, where = health.largest_overlap(model, traj)
+        save_trajectory(traj, tmp / "trajectory.npz")
+        summary = write_signals(model, traj, tmp, {
+            "predictability_horizon_s": horizon, "energy_drift": health.energy_drift(model, table),
+            "largest_overlap_ratio": overlap, "largest_overlap_at": where, "warnings": found})
+    for line in found:
+        print(f"warning: {scene.path}: {line}", file=sys.stderr)
+    return summary
 
 
 def integrate(scene_path, out, perturb: float = 0.0, timestep=None, duration=None) -> None:
     """The reference trajectory; perturb scales the striker's speed by 1 + perturb."""
-    from analysis.engines import reference
-    from analysis.model import chain
     from analysis.setup import scenes
     scene = load_scene(scene_path, timestep, duration)
     if perturb:
         scene = scenes.with_striker_speed_scaled(scene, 1.0 + perturb)
-    save_trajectory(reference.simulate(chain.build(scene)), out)
+    save_trajectory(run_reference(checked_model(scene, "reference")), out)
 
 
 def render(scene_path, out, timestep=None, duration=None) -> None:
     from analysis.engines.lammps import render as lammps_input
-    from analysis.model import chain
-    lammps_input.render(chain.build(load_scene(scene_path, timestep, duration)), out)
+    lammps_input.render(checked_model(load_scene(scene_path, timestep, duration), "lammps"), out)
 
 
 def run_lammps(workdir) -> None:
@@ -93,9 +205,12 @@ def run_lammps(workdir) -> None:
 
 def parse(scene_path, workdir, out, timestep=None, duration=None) -> None:
     from analysis.engines.lammps import dumps
+    from analysis.measure import health
     from analysis.model import chain
-    save_trajectory(dumps.parse(chain.build(load_scene(scene_path, timestep, duration)), workdir),
-                    out)
+    model = chain.build(load_scene(scene_path, timestep, duration))
+    traj = dumps.parse(model, workdir)
+    health.check(model, traj)
+    save_trajectory(traj, out)
 
 
 def signals(scene_path, trajectory, out, timestep=None, duration=None) -> dict:

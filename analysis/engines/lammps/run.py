@@ -5,7 +5,9 @@ as Python, which sets up its own MPICH library path. Its log stays beside the ou
 failure surfaces LAMMPS' own ERROR line.
 """
 
+import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -29,15 +31,37 @@ def _lammps_error(log_text: str, stderr: str) -> str:
     return lines[0] if lines else (stderr.strip().splitlines() or ["(no error text)"])[-1]
 
 
+def _end(proc: subprocess.Popen) -> None:
+    """Terminate lmp's process group, then kill it if it has not ended within 5 s."""
+    for sig, wait in ((signal.SIGTERM, 5.0), (signal.SIGKILL, None)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
 def run(workdir: Path) -> None:
     """Run lmp on the work folder's input; a failure raises EngineError with LAMMPS' ERROR line."""
     workdir = Path(workdir)
     cmd = [executable(), "-in", paths.LAMMPS_INPUT, "-log", paths.LAMMPS_LOG, "-screen", "none",
            "-nocite"]
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True)
+    # Its own process group, ended with the driver: a killed or interrupted simulate must
+    # not leave lmp (and the MPI processes it starts) running and writing dumps.
+    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, start_new_session=True)
+    try:
+        _, stderr = proc.communicate()
+    except BaseException:
+        _end(proc)
+        raise
     log_path = workdir / paths.LAMMPS_LOG
     log_text = log_path.read_text() if log_path.exists() else ""
     if proc.returncode != 0 or "ERROR" in log_text:
         raise EngineError(f"LAMMPS failed on {workdir / paths.LAMMPS_INPUT} (exit "
-                          f"{proc.returncode}): {_lammps_error(log_text, proc.stderr)}; "
+                          f"{proc.returncode}): {_lammps_error(log_text, stderr)}; "
                           f"log: {log_path}")

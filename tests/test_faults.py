@@ -1,0 +1,61 @@
+"""Tier 5: faults. An interrupted or killed run leaves --out as it was (the earlier complete
+set), stops within a second, and leaves no LAMMPS process behind."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import psutil
+import pytest
+
+from analysis.paths import REPO, SCENES
+
+SCENE = SCENES / "uniform_steel_solitary.yaml"
+
+
+def start(out, *extra):
+    return subprocess.Popen([sys.executable, "-m", "analysis", "simulate", str(SCENE), "--out",
+                             str(out), *extra], cwd=REPO, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_until_running(proc, seconds):
+    time.sleep(seconds)
+    assert proc.poll() is None, proc.stderr.read()
+
+
+def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path):
+    out = tmp_path / "out"
+    first = subprocess.run([sys.executable, "-m", "analysis", "simulate", str(SCENE), "--out",
+                            str(out), "--duration", "1e-4"], cwd=REPO, capture_output=True)
+    assert first.returncode == 0
+    before = (out / "summary.json").read_text()
+    proc = start(out, "--duration", "2.0")  # 2e8 steps: ~15 s of integration
+    _wait_until_running(proc, 3.0)
+    sent = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    proc.wait(10)
+    # The loop returns to Python every CHUNK_STEPS steps (~0.15 s): 2 s covers start-up noise.
+    assert time.perf_counter() - sent < 2.0
+    assert proc.returncode == 130 and "interrupted" in proc.stderr.read()
+    assert (out / "summary.json").read_text() == before  # the earlier complete set, unmixed
+    assert json.loads(before)["steps"] == 10000
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no staging folder left behind
+
+
+@pytest.mark.lammps
+def test_killing_simulate_ends_lammps_too(tmp_path):
+    proc = start(tmp_path / "out", "--engine", "lammps", "--duration", "0.5")  # 5e7 steps
+    deadline = time.time() + 30
+    lmp = []
+    while time.time() < deadline and not lmp:
+        lmp = [c for c in psutil.Process(proc.pid).children(recursive=True)
+               if "lmp" in c.name()]
+        time.sleep(0.2)
+    assert lmp, "lmp never started"
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(15)
+    gone, alive = psutil.wait_procs(lmp, timeout=10)
+    assert not alive, f"lmp still running: {alive}"
+    assert not (tmp_path / "out").exists() and list(tmp_path.iterdir()) == []
