@@ -214,3 +214,30 @@ def test_materials_outside_the_elastic_range(tmp_path, nu):
 
 def test_the_catalogue_has_at_least_sixty_cases():
     assert len(SCENE_CASES) + len(CLI_CASES) + 3 + 3 + 4 >= 60
+
+
+# Raise sites that a user cannot reach through the CLI, each with why (argparse's choices
+# guard the engine name; the step names are the CLI's own; DuplicateKey is caught by
+# schema.read_yaml and becomes an InputError; compare's check guards the pipeline's own files).
+INTERNAL_RAISES = {("analysis/pipeline/steps.py", "ValueError"),
+                   ("analysis/pipeline/dependencies.py", "KeyError"),
+                   ("analysis/setup/schema.py", "DuplicateKey"),
+                   ("analysis/measure/compare.py", "ValueError")}
+USER_FACING = {"InputError", "EngineError", "RunError", "KeyboardInterrupt"}
+
+
+def test_every_raise_site_is_a_one_line_error_or_internal():
+    """Walks every raise in analysis/: it raises one of the errors the CLI turns into one line
+    (or re-raises), or it is a listed internal site."""
+    import ast
+
+    from analysis.paths import REPO
+    found = set()
+    for path in (REPO / "analysis").rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Raise) and node.exc is not None:
+                call = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
+                name = call.id if isinstance(call, ast.Name) else ast.unparse(call)
+                if name not in USER_FACING:
+                    found.add((str(path.relative_to(REPO)), name))
+    assert found == INTERNAL_RAISES

@@ -155,3 +155,13 @@ def test_bad_pipeline_config_is_a_clear_error(tmp_path, config, words):
     assert result.returncode != 0
     assert words in result.stdout + result.stderr
     assert not (work / "results").exists()
+
+
+def test_a_scene_file_with_a_bad_name_is_reported_and_the_others_still_plan(tmp_path):
+    work = _workspace(tmp_path, {"scenes": "all"}, {"tiny": TINY})
+    (work / "inputs/scenes/my scene.yaml").write_text(yaml.safe_dump({**TINY, "name": "my scene"}))
+    result = snakemake("-n", "--quiet", "rules", cwd=work, env={"PYTHONPATH": str(work)})
+    assert result.returncode == 0, result.stderr
+    out = result.stdout + result.stderr
+    assert "inputs/scenes/my scene.yaml" in out and "rename the file" in out
+    assert _job_count(out, "integrate_reference") == 1  # tiny still runs

@@ -69,11 +69,25 @@ def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key
 
 
 def run_reference(model, check: bool = True):
-    """The reference trajectory, checked as it goes by analysis.measure.health (RunError)."""
+    """The reference trajectory, checked as it goes by analysis.measure.health (RunError),
+    with a progress line on a terminal."""
     from analysis.engines import reference
     from analysis.measure import health
-    return reference.simulate(model, on_chunk=(lambda traj, first: health.check(
-        model, traj, first)) if check else None)
+    end = model.scene.run.duration
+    show = sys.stderr.isatty()
+
+    def on_chunk(traj, first):
+        if check:
+            health.check(model, traj, first)
+        if show:
+            done = traj.time_s[-1]
+            print(f"\rreference: {done / end:6.1%}  t = {done:.4g} s of {end:.4g} s", end="",
+                  file=sys.stderr, flush=True)
+
+    traj = reference.simulate(model, on_chunk=on_chunk)
+    if show:
+        print(file=sys.stderr)
+    return traj
 
 
 def run_lammps_engine(model, workdir, check: bool = True):
