@@ -125,9 +125,9 @@ def warnings_of(model, traj, horizon: float | None, peak_time: float) -> list[st
     return found
 
 
-def predictability_horizon(model, reference_traj) -> float:
-    """The horizon (s) of the model from its reference run and a twin with the striker's
-    speed scaled by 1 + PERTURBATION (analysis.measure.compare)."""
+def predictability_horizon(model, reference_table) -> float:
+    """The horizon (s) of the model from its reference run's signals and a twin with the
+    striker's speed scaled by 1 + PERTURBATION (analysis.measure.compare)."""
     from analysis.engines import reference
     from analysis.measure import compare, observables
     from analysis.model import chain
@@ -135,19 +135,18 @@ def predictability_horizon(model, reference_traj) -> float:
     twin_model = chain.build(scenes.with_striker_speed_scaled(model.scene,
                                                               1.0 + compare.PERTURBATION))
     twin = reference.simulate(twin_model)
-    return compare.predictability_horizon(observables.signals(model, reference_traj),
-                                          observables.signals(twin_model, twin))
+    return compare.predictability_horizon(reference_table, observables.signals(twin_model, twin))
 
 
 def save_trajectory(traj, path) -> None:
     atomic_write(path, traj.save)
 
 
-def write_signals(model, traj, out, extra: dict | None = None) -> dict:
-    """Write out/signals.csv and out/summary.json (with extra keys) from a trajectory;
-    return the summary."""
+def write_signals(model, traj, out, extra: dict | None = None, table=None) -> dict:
+    """Write out/signals.csv and out/summary.json (with extra keys) from a trajectory (and
+    its signals table, if already computed); return the summary."""
     from analysis.measure import observables
-    table = observables.signals(model, traj)
+    table = observables.signals(model, traj) if table is None else table
     summary = {**observables.summary(model, traj, table), **(extra or {})}
     atomic_write(Path(out) / "signals.csv",
                  lambda p: table.to_csv(p, index=False, float_format="%.17g"))
@@ -184,15 +183,17 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
     out = output_folder(out)
     with staged_dir(out) as tmp:
         traj = run_engine(model, engine, tmp / "run")
-        reference_traj = traj if engine == "reference" else run_reference(model)
-        horizon = predictability_horizon(model, reference_traj)
         table = observables.signals(model, traj)
+        reference_table = table if engine == "reference" else observables.signals(
+            model, run_reference(model))
+        horizon = predictability_horizon(model, reference_table)
         found = warnings_of(model, traj, horizon, observables.wall_peak(table)[1])
         overlap, where = health.largest_overlap(model, traj)
         save_trajectory(traj, tmp / "trajectory.npz")
         summary = write_signals(model, traj, tmp, {
             "predictability_horizon_s": horizon, "energy_drift": health.energy_drift(model, table),
-            "largest_overlap_ratio": overlap, "largest_overlap_at": where, "warnings": found})
+            "largest_overlap_ratio": overlap, "largest_overlap_at": where, "warnings": found},
+            table)
     for line in found:
         print(f"warning: {scene.path}: {line}", file=sys.stderr)
     return summary
