@@ -14,9 +14,10 @@ from analysis import paths
 from analysis.engines.trajectory import ENGINES
 from analysis.errors import InputError
 from analysis.measure.compare import PERTURBATION
+from analysis.paper.accuracy_figures import FIGURES as ACCURACY_FIGURE_NAMES
 from analysis.paper.figures import SUMMARY_FIGURES
-from analysis.pipeline.dependencies import step_files
-from analysis.setup.schema import validate
+from analysis.pipeline.dependencies import module_files, step_files
+from analysis.setup.schema import load_validated, validate
 
 
 configfile: "inputs/pipeline.yaml"
@@ -44,6 +45,25 @@ try:
             f"unknown scene(s) {', '.join(UNKNOWN)}",
             "use file stems of inputs/scenes/*.yaml, or 'all'",
         )
+    STUDY_FILE = config.get(
+        "accuracy_study", str(paths.ACCURACY_STUDY.relative_to(paths.REPO))
+    )
+    if not Path(STUDY_FILE).is_file():
+        raise InputError(
+            "inputs/pipeline.yaml",
+            "accuracy_study",
+            f"{STUDY_FILE} is not a file",
+            "give the path of the accuracy study's YAML file",
+        )
+    STUDY = load_validated(STUDY_FILE, "accuracy.schema.json")
+    MISSING = sorted(set(STUDY["scenes"]) - set(ALL_SCENES))
+    if MISSING:
+        raise InputError(
+            STUDY_FILE,
+            "scenes",
+            f"unknown scene(s) {', '.join(MISSING)}",
+            "use file stems of inputs/scenes/*.yaml",
+        )
 except InputError as error:
     sys.exit(f"error: {error}")
 
@@ -68,7 +88,14 @@ def lammps_file(name):
 
 wildcard_constraints:
     scene=NAME.pattern,
-    run="|".join(paths.RUNS),
+
+
+ACCURACY_OUT = {
+    "table": paths.accuracy_file(R, "accuracy.csv"),
+    "converged": paths.accuracy_file(R, "converged.json"),
+    "error_model": paths.accuracy_file(R, "error_model.json"),
+}
+ACCURACY_PNGS = [str(paths.accuracy_file(R, f"{n}.png")) for n in ACCURACY_FIGURE_NAMES]
 
 
 rule all:
@@ -76,166 +103,87 @@ rule all:
         paths.report(R),
 
 
-rule integrate_reference:
+rule reference_run:
+    # The reference integrator's run, and its twin with the striker's speed scaled by
+    # 1 + PERTURBATION: where the twin departs from the run, the scene is chaotic
+    # (analysis.measure.compare). One process for both: the kernel is loaded once.
     input:
         scene=SCENE,
-        code=step_files("integrate"),
+        code=step_files("reference_run"),
     output:
-        trajectory=paths.trajectory(R, "{scene}", "reference"),
-    log:
-        paths.log(R, "integrate_reference", "{scene}"),
-    conda:
-        ENV
-    shell:
-        "python -m analysis integrate {input.scene} --out {output.trajectory} > {log} 2>&1"
-
-
-rule integrate_perturbed:
-    # The reference with the striker's speed scaled by 1 + PERTURBATION: where it departs
-    # from the unperturbed run, the scene is chaotic (analysis.measure.compare).
-    input:
-        scene=SCENE,
-        code=step_files("integrate"),
-    output:
-        trajectory=paths.trajectory(R, "{scene}", "perturbed"),
+        **{
+            f"{name}_{run}": path(R, "{scene}", run)
+            for name, path in (
+                ("trajectory", paths.trajectory),
+                ("signals", paths.signals),
+                ("summary", paths.summary),
+            )
+            for run in ("reference", "perturbed")
+        },
     params:
-        perturbation=PERTURBATION,
+        out=subpath(output.trajectory_reference, parent=True),
+        twin=subpath(output.trajectory_perturbed, parent=True),
     log:
-        paths.log(R, "integrate_perturbed", "{scene}"),
+        paths.log(R, "reference", "{scene}"),
     conda:
         ENV
     shell:
-        "python -m analysis integrate {input.scene} --perturb {params.perturbation}"
-        " --out {output.trajectory} > {log} 2>&1"
+        "python -m analysis reference-run {input.scene} --out {params.out}"
+        " --twin-out {params.twin} > {log} 2>&1"
 
 
-rule render_lammps:
+rule lammps_run:
+    # LAMMPS: render the input from the model, run lmp, parse its dumps, compute the signals.
     input:
         scene=SCENE,
-        code=step_files("render"),
+        code=step_files("lammps_run"),
     output:
-        lmp=lammps_file(paths.LAMMPS_INPUT),
-        data=lammps_file(paths.LAMMPS_DATA),
-    params:
-        workdir=subpath(output.lmp, parent=True),
-    log:
-        paths.log(R, "render_lammps", "{scene}"),
-    conda:
-        ENV
-    shell:
-        "python -m analysis render {input.scene} --out {params.workdir} > {log} 2>&1"
-
-
-rule run_lammps:
-    input:
-        lmp=lammps_file(paths.LAMMPS_INPUT),
-        data=lammps_file(paths.LAMMPS_DATA),
-        code=step_files("run_lammps"),
-    output:
-        atoms=lammps_file(paths.ATOMS_DUMP),
-        contacts=lammps_file(paths.CONTACTS_DUMP),
+        trajectory=paths.trajectory(R, "{scene}", "lammps"),
+        signals=paths.signals(R, "{scene}", "lammps"),
+        summary=paths.summary(R, "{scene}", "lammps"),
+        lammps_input=lammps_file(paths.LAMMPS_INPUT),
         lammps_log=lammps_file(paths.LAMMPS_LOG),
     params:
-        workdir=subpath(input.lmp, parent=True),
+        out=subpath(output.trajectory, parent=True),
     log:
-        paths.log(R, "run_lammps", "{scene}"),
+        paths.log(R, "lammps", "{scene}"),
     conda:
         ENV
     resources:
         runtime=30,
     shell:
-        "python -m analysis run-lammps {params.workdir} > {log} 2>&1"
+        "python -m analysis lammps-run {input.scene} --out {params.out} > {log} 2>&1"
 
 
-rule parse_lammps:
+rule scene_outputs:
+    # A scene's comparison of LAMMPS with the reference (and the perturbed twin), then its
+    # figures, in one process.
     input:
         scene=SCENE,
-        atoms=lammps_file(paths.ATOMS_DUMP),
-        contacts=lammps_file(paths.CONTACTS_DUMP),
-        lammps_log=lammps_file(paths.LAMMPS_LOG),
-        code=step_files("parse"),
-    output:
-        trajectory=paths.trajectory(R, "{scene}", "lammps"),
-    params:
-        workdir=subpath(input.atoms, parent=True),
-    log:
-        paths.log(R, "parse_lammps", "{scene}"),
-    conda:
-        ENV
-    shell:
-        "python -m analysis parse {input.scene} {params.workdir} --out {output.trajectory} > {log} 2>&1"
-
-
-rule signals:
-    input:
-        scene=SCENE,
-        trajectory=paths.trajectory(R, "{scene}", "{run}"),
-        code=step_files("signals"),
-    output:
-        signals=paths.signals(R, "{scene}", "{run}"),
-        summary=paths.summary(R, "{scene}", "{run}"),
-    params:
-        out=subpath(output.signals, parent=True),
-    log:
-        paths.log(R, "signals_{run}", "{scene}"),
-    conda:
-        ENV
-    shell:
-        "python -m analysis signals {input.scene} {input.trajectory} --out {params.out} > {log} 2>&1"
-
-
-rule compare:
-    input:
-        lammps=paths.signals(R, "{scene}", "lammps"),
-        lammps_summary=paths.summary(R, "{scene}", "lammps"),
-        reference=paths.signals(R, "{scene}", "reference"),
-        reference_summary=paths.summary(R, "{scene}", "reference"),
-        perturbed=paths.signals(R, "{scene}", "perturbed"),
-        code=step_files("compare"),
+        runs=[
+            path(R, "{scene}", run)
+            for run in paths.RUNS
+            for path in (paths.trajectory, paths.signals, paths.summary)
+        ],
+        code=step_files("scene_outputs"),
     output:
         comparison=paths.comparison(R, "{scene}"),
-    params:
-        lammps=subpath(input.lammps, parent=True),
-        reference=subpath(input.reference, parent=True),
-        perturbed=subpath(input.perturbed, parent=True),
-    log:
-        paths.log(R, "compare", "{scene}"),
-    conda:
-        ENV
-    shell:
-        "python -m analysis compare --lammps {params.lammps} --reference {params.reference}"
-        " --perturbed {params.perturbed} --out {output.comparison} > {log} 2>&1"
-
-
-rule scene_figures:
-    input:
-        scene=SCENE,
-        signals=[paths.signals(R, "{scene}", e) for e in ENGINES],
-        trajectories=[paths.trajectory(R, "{scene}", e) for e in ENGINES],
-        comparison=paths.comparison(R, "{scene}"),
-        code=step_files("scene_figures"),
-    output:
         forces=report(
             paths.scene_figure(R, "{scene}", "forces", "png"),
             category="Scenes",
             subcategory="{scene}",
         ),
-        forces_pdf=paths.scene_figure(R, "{scene}", "forces", "pdf"),
         space_time=report(
             paths.scene_figure(R, "{scene}", "space_time", "png"),
             category="Scenes",
             subcategory="{scene}",
         ),
-        space_time_pdf=paths.scene_figure(R, "{scene}", "space_time", "pdf"),
-    params:
-        out=subpath(output.forces, parent=True),
     log:
-        paths.log(R, "scene_figures", "{scene}"),
+        paths.log(R, "scene_outputs", "{scene}"),
     conda:
         ENV
     shell:
-        "python -m analysis scene-figures {input.scene} --results results --out-dir {params.out}"
-        " --comparison {input.comparison} > {log} 2>&1"
+        "python -m analysis scene-outputs {input.scene} --results results > {log} 2>&1"
 
 
 rule summary_figures:
@@ -262,8 +210,73 @@ rule summary_figures:
         " --out-dir {params.out} > {log} 2>&1"
 
 
+rule accuracy_scene:
+    # One scene of the accuracy study: every method over the timestep sweep, against the
+    # scene's converged answer (analysis.pipeline.accuracy_study).
+    input:
+        scene=SCENE,
+        config=STUDY_FILE,
+        code=step_files("accuracy_scene"),
+    output:
+        rows=paths.accuracy_scene(R, "{scene}", "csv"),
+        converged=paths.accuracy_scene(R, "{scene}", "json"),
+    log:
+        paths.log(R, "accuracy_scene", "{scene}"),
+    conda:
+        ENV
+    resources:
+        runtime=30,
+    shell:
+        "python -m analysis accuracy-scene {input.scene} --config {input.config}"
+        " --out-csv {output.rows} --out-json {output.converged} > {log} 2>&1"
+
+
+rule cost_scaling:
+    # Cost against chain length in both engines (the benchmark; alone on the machine).
+    input:
+        script="benchmarks/scale.py",
+        code=module_files(["analysis.engines.scaling"]),
+    output:
+        costs=paths.accuracy_file(R, "cost_vs_n.csv"),
+    params:
+        sizes=config.get("cost_sizes", [32, 100, 1000, 10000, 100000]),
+    threads: 2  # alone on a 2-core machine (Snakemake caps it at --cores)
+    log:
+        paths.log(R, "cost_scaling"),
+    conda:
+        ENV
+    shell:
+        "python {input.script} --sizes {params.sizes} --out {output.costs} > {log} 2>&1"
+
+
+rule accuracy:
+    # `snakemake accuracy`: the study across its scenes (inputs/studies/accuracy.yaml).
+    input:
+        costs=paths.accuracy_file(R, "cost_vs_n.csv"),
+        rows=[paths.accuracy_scene(R, s, "csv") for s in STUDY["scenes"]],
+        converged=[paths.accuracy_scene(R, s, "json") for s in STUDY["scenes"]],
+        config=STUDY_FILE,
+        code=step_files("accuracy"),
+    output:
+        **ACCURACY_OUT,
+        figures=report(ACCURACY_PNGS, category="Accuracy"),
+        pdfs=[p.replace(".png", ".pdf") for p in ACCURACY_PNGS],
+    params:
+        scenes=STUDY["scenes"],
+        out=subpath(output.table, parent=True),
+    log:
+        paths.log(R, "accuracy"),
+    conda:
+        ENV
+    shell:
+        "python -m analysis accuracy --scenes {params.scenes} --config {input.config}"
+        " --results results --costs {input.costs} --out-dir {params.out} > {log} 2>&1"
+
+
 rule report:
     input:
+        accuracy=list(ACCURACY_OUT.values()),
+        accuracy_figures=ACCURACY_PNGS,
         comparisons=[paths.comparison(R, scene) for scene in SCENES],
         trajectories=[
             paths.trajectory(R, scene, e) for scene in SCENES for e in ENGINES

@@ -14,7 +14,7 @@ import signal
 import sys
 
 from analysis import paths
-from analysis.engines.trajectory import ENGINES
+from analysis.engines.trajectory import ENGINES, INTEGRATORS
 from analysis.errors import EngineError, InputError, RunError
 from analysis.pipeline import steps
 
@@ -25,13 +25,28 @@ def _run(args) -> dict:
     return {"timestep": args.timestep, "duration": args.duration}
 
 
+def _timestep(text: str) -> float | str:
+    """--timestep of simulate: a time in s, or 'auto'."""
+    return text if text == steps.AUTO else float(text)
+
+
 def _simulate(args):
     print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
+                                    integrator=args.integrator, tolerance=args.tolerance,
                                     **_run(args))))
 
 
+def _reference_run(args):
+    print(json.dumps(steps.reference_run(args.scene, args.out, twin_out=args.twin_out)))
+
+
+def _lammps_run(args):
+    print(json.dumps(steps.lammps_run(args.scene, args.out)))
+
+
 def _integrate(args):
-    steps.integrate(args.scene, args.out, perturb=args.perturb, **_run(args))
+    steps.integrate(args.scene, args.out, perturb=args.perturb, integrator=args.integrator,
+                    **_run(args))
 
 
 def _render(args):
@@ -55,6 +70,11 @@ def _compare(args):
     print(json.dumps({k: result[k] for k in ("scene", "wall_peak_N", "wall_peak_agrees")}))
 
 
+def _scene_outputs(args):
+    result = steps.scene_outputs(args.scene, args.results)
+    print(json.dumps({k: result[k] for k in ("scene", "wall_peak_N", "wall_peak_agrees")}))
+
+
 def _scene_figures(args):
     steps.scene_figures(args.scene, args.results, args.out_dir, args.comparison)
 
@@ -65,6 +85,15 @@ def _summary_figures(args):
 
 def _report(args):
     steps.report(args.results, args.scenes, args.figures, args.out, args.scenes_dir)
+
+
+def _accuracy_scene(args):
+    steps.accuracy_scene(args.scene, args.config, args.out_csv, args.out_json)
+
+
+def _accuracy(args):
+    print(json.dumps(steps.accuracy(args.scenes, args.config, args.results, args.costs,
+                                    args.out_dir)))
 
 
 def _calibrate(args):
@@ -87,26 +116,43 @@ def parser() -> argparse.ArgumentParser:
     p = _Parser(prog="python -m analysis", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    def command(name, func, help, scene=True, run_options=False):
+    def command(name, func, help, scene=True, run_options=False, auto=False):
         c = sub.add_parser(name, help=help)
         if scene:
             c.add_argument("scene", help="inputs/scenes/<name>.yaml")
-        if run_options:
+        if run_options and auto:
+            c.add_argument("--timestep", type=_timestep,
+                           help="override run.timestep (s), or 'auto': the largest timestep the "
+                                "accuracy study's error model predicts to meet --tolerance")
+        elif run_options:
             c.add_argument("--timestep", type=float, help="override run.timestep (s)")
+        if run_options:
             c.add_argument("--duration", type=float, help="override run.duration (s)")
         c.set_defaults(func=func)
         return c
 
     sim = command("simulate", _simulate, "run one scene in one engine, write signals and summary",
-                  run_options=True)
+                  run_options=True, auto=True)
     sim.add_argument("--engine", choices=ENGINES, default="reference")
+    sim.add_argument("--integrator", choices=INTEGRATORS, default="verlet",
+                     help="time integrator (LAMMPS: verlet only)")
     sim.add_argument("--out", required=True, help="output folder")
+    sim.add_argument("--tolerance", type=float, default=steps.TOLERANCE,
+                     help="with --timestep auto: the wall peak's relative error to meet")
     sim.add_argument("--max-hours", type=float, default=steps.MAX_HOURS,
                      help="refuse a run estimated to take longer (h)")
 
+    ref = command("reference-run", _reference_run, "the pipeline's reference run: trajectory, "
+                  "signals and summary in one folder")
+    ref.add_argument("--out", required=True, help="run folder")
+    ref.add_argument("--twin-out", help="also write the twin run with the striker's speed "
+                     "perturbed (the predictability check) into this run folder")
+    command("lammps-run", _lammps_run, "the pipeline's LAMMPS run: render, run lmp, parse, "
+            "signals, in one folder").add_argument("--out", required=True, help="run folder")
     integ = command("integrate", _integrate, "reference integrator: scene -> trajectory.npz",
                     run_options=True)
     integ.add_argument("--out", required=True, help="trajectory .npz")
+    integ.add_argument("--integrator", choices=INTEGRATORS, default="verlet")
     integ.add_argument("--perturb", type=float, default=0.0,
                        help="scale the striker's speed by 1 + PERTURB (predictability check)")
     command("render", _render, "write the LAMMPS input and data files",
@@ -125,6 +171,9 @@ def parser() -> argparse.ArgumentParser:
     cmp.add_argument("--reference", required=True)
     cmp.add_argument("--perturbed", required=True, help="reference run with a perturbed striker")
     cmp.add_argument("--out", required=True, help="comparison .json")
+    outs = command("scene-outputs", _scene_outputs, "a scene's comparison and figures, from its "
+                   "three run folders")
+    outs.add_argument("--results", default="results")
     fig = command("scene-figures", _scene_figures, "force stack and space-time map of a scene")
     fig.add_argument("--results", default="results")
     fig.add_argument("--out-dir", required=True)
@@ -140,6 +189,19 @@ def parser() -> argparse.ArgumentParser:
     rep.add_argument("--figures", nargs="*", default=[])
     rep.add_argument("--out", required=True)
     rep.add_argument("--scenes-dir", default=str(paths.SCENES))
+
+    acc = command("accuracy-scene", _accuracy_scene,
+                  "accuracy study of one scene: its runs against the converged answer")
+    acc.add_argument("--config", default=str(paths.ACCURACY_STUDY))
+    acc.add_argument("--out-csv", required=True)
+    acc.add_argument("--out-json", required=True)
+    accs = command("accuracy", _accuracy, "accuracy study across scenes: table, error model, "
+                   "figures", scene=False)
+    accs.add_argument("--scenes", nargs="+", required=True)
+    accs.add_argument("--config", default=str(paths.ACCURACY_STUDY))
+    accs.add_argument("--results", default="results")
+    accs.add_argument("--costs", required=True, help="benchmarks/scale.py --out CSV")
+    accs.add_argument("--out-dir", required=True)
 
     cal = command("calibrate", _calibrate, "find the drop height giving a target wall peak")
     cal.add_argument("--target-wall-peak", type=float, required=True, help="N")

@@ -10,6 +10,8 @@ the pipeline), laid out as
     <root>/figures/<name>.png|.pdf                 (figures across scenes)
     <root>/report.md, <root>/claims.json
     <root>/logs/<scene>/<step>.log
+    <root>/accuracy/scenes/<scene>.csv, <scene>.json   (the accuracy study, per scene)
+    <root>/accuracy/accuracy.csv, converged.json, error_model.json, <figure>.png|.pdf
 
 A *run* is one engine's integration of a scene: ``reference``, ``lammps``, or
 ``perturbed`` (the reference with the striker's speed perturbed, analysis.measure.compare).
@@ -25,6 +27,11 @@ SCHEMAS = INPUTS / "schemas"
 MATERIALS = INPUTS / "materials.yaml"
 SCENES = INPUTS / "scenes"
 TEMPLATES = REPO / "templates"
+STUDIES = INPUTS / "studies"
+ACCURACY_STUDY = STUDIES / "accuracy.yaml"
+# The error model simulate --timestep auto uses: the accuracy study's fit, kept in the
+# repository (the study writes a fresh one to <root>/accuracy/error_model.json).
+ERROR_MODEL = STUDIES / "error_model.json"
 
 RUNS = ("reference", "perturbed", "lammps")
 
@@ -41,16 +48,32 @@ def run_dir(root, scene: str, run: str) -> Path:
     return Path(root) / scene / run
 
 
+# Files of a run folder.
+TRAJECTORY, SIGNALS, SUMMARY = "trajectory.npz", "signals.csv", "summary.json"
+
+
+def trajectory_in(folder) -> Path:
+    return Path(folder) / TRAJECTORY
+
+
+def signals_in(folder) -> Path:
+    return Path(folder) / SIGNALS
+
+
+def summary_in(folder) -> Path:
+    return Path(folder) / SUMMARY
+
+
 def trajectory(root, scene: str, run: str) -> Path:
-    return run_dir(root, scene, run) / "trajectory.npz"
+    return trajectory_in(run_dir(root, scene, run))
 
 
 def signals(root, scene: str, run: str) -> Path:
-    return run_dir(root, scene, run) / "signals.csv"
+    return signals_in(run_dir(root, scene, run))
 
 
 def summary(root, scene: str, run: str) -> Path:
-    return run_dir(root, scene, run) / "summary.json"
+    return summary_in(run_dir(root, scene, run))
 
 
 def lammps_dir(root, scene: str) -> Path:
@@ -84,3 +107,16 @@ def claims(root) -> Path:
 
 def log(root, step: str, scene: str | None = None) -> Path:
     return Path(root) / "logs" / (f"{scene}/{step}.log" if scene else f"{step}.log")
+
+
+def accuracy_dir(root) -> Path:
+    return Path(root) / "accuracy"
+
+
+def accuracy_scene(root, scene: str, ext: str) -> Path:
+    """The accuracy study's rows (csv) or converged answer (json) of one scene."""
+    return accuracy_dir(root) / "scenes" / f"{scene}.{ext}"
+
+
+def accuracy_file(root, name: str) -> Path:
+    return accuracy_dir(root) / name

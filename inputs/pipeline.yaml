@@ -2,3 +2,7 @@
 # inputs/schemas/pipeline.schema.json.
 # scenes: "all" runs every inputs/scenes/*.yaml; or list scene names (file stems) to run.
 scenes: all
+# The accuracy study run by `snakemake accuracy` (and the default run): its configuration.
+accuracy_study: inputs/studies/accuracy.yaml
+# Chain lengths (beads) of the cost-against-length benchmark (benchmarks/scale.py) in the report.
+cost_sizes: [32, 100, 1000, 10000, 100000]

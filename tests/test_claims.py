@@ -1,6 +1,8 @@
 """The claims as data: verdict rules on stub values, the measures on stub runs, and claims
 measured end to end on a paper scene in both engines."""
 
+from types import SimpleNamespace
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -48,7 +50,12 @@ class StubRuns:
         return self._model
 
     def trajectory(self, scene, engine):
-        return None
+        """Only what the wall peak reads: the wall force, and its maximum (here at a sample)."""
+        wall = self.signals(scene, engine)
+        i = int(wall["wall_N"].idxmax())
+        return SimpleNamespace(wall_force_N=wall["wall_N"].to_numpy(),
+                               wall_force_max_N=float(wall["wall_N"][i]),
+                               wall_force_max_time_s=float(wall["time_s"][i]))
 
     def signals(self, scene, engine):
         t = np.linspace(0.0, 1e-3, 1001)

@@ -40,7 +40,7 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
     assert time.perf_counter() - sent < 2.0
     assert proc.returncode == 130 and "interrupted" in proc.stderr.read()
     assert (out / "summary.json").read_text() == before  # the earlier complete set, unmixed
-    assert json.loads(before)["steps"] == 10000
+    assert json.loads(before)["steps"] == 8000  # 1e-4 s at the scene's 12.5 ns
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no staging folder left behind
 
 

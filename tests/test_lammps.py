@@ -9,9 +9,9 @@ import pytest
 
 from analysis import paths
 from analysis.engines import reference
-from analysis.engines.lammps import render, run
+from analysis.engines.lammps import dumps, render, run
 from analysis.errors import EngineError
-from analysis.model import chain
+from analysis.model import chain, hertz
 from analysis.paths import REPO
 from analysis.pipeline.steps import run_engine
 from analysis.setup import scenes
@@ -39,6 +39,44 @@ def test_rendered_input_matches_golden_file(name, tmp_path):
         if os.environ.get("UPDATE_GOLDEN"):
             golden.write_text(rendered)
         assert rendered == golden.read_text()
+
+
+def _each_contact_gets_its_modulus(model):
+    """Every contact's type pair carries the modulus that gives that contact the model's k."""
+    types, _, pairs = render.atom_types(model)
+    for c, (modulus, r_lammps) in enumerate(render.contact_moduli(model)):
+        pair = tuple(sorted((types[c], types[c + 1])))
+        assert pairs[pair] == modulus  # exact: the same k and R* give the same E
+        # 1e-12: 4/3 (E/2) sqrt(R*) inverts modulus_for up to a few roundings.
+        assert hertz.stiffness(modulus / 2, r_lammps) == pytest.approx(
+            model.contact_stiffness[c], rel=1e-12)
+    return types, pairs
+
+
+def test_atom_types_are_contact_laws_not_bodies():
+    """The double container: striker, steel and PTFE types, four touching type pairs; the
+    data file declares 3 types, so LAMMPS' per-type-pair tables stay 3 x 3 at any length."""
+    model = chain.build(scenes.load(REPO / "inputs/scenes/double_container_solitary.yaml"))
+    types, pairs = _each_contact_gets_its_modulus(model)
+    assert types == [1] + [2] * 8 + [3] * 5 + [2] * 6 + [3] * 5 + [2] * 8
+    assert sorted(pairs) == [(1, 2), (2, 2), (2, 3), (3, 3)]
+    data = render.context(model)
+    assert len(data["types"]) == 3 and len(data["type_pairs"]) == 4
+
+
+def _stiffened(model, contact: int, factor: float = 1.5):
+    """The model with one contact's stiffness changed: its type pair now needs two moduli."""
+    k = model.contact_stiffness.copy()
+    k[contact] *= factor
+    return replace(model, contact_stiffness=k)
+
+
+def test_types_split_when_a_type_pair_would_need_two_moduli(make_model):
+    model = _stiffened(make_model(chain=[{"material": "steel316", "count": 6}]), contact=3)
+    types, pairs = _each_contact_gets_its_modulus(model)
+    assert types == [1, 2, 2, 2, 3, 3, 3]  # bead 4 starts a second type of the steel law
+    # striker-steel; steel-steel within each steel type; the stiffened contact between them.
+    assert sorted(pairs) == [(1, 2), (2, 2), (2, 3), (3, 3)]
 
 
 EFFECT_COMMANDS = {"gravity": "fix             gravity all gravity",
@@ -113,6 +151,83 @@ def test_lammps_agrees_with_reference_on_a_small_chain(make_model, tmp_path):
     np.testing.assert_allclose(lmp.wall_force_N, ref.wall_force_N, rtol=0, atol=1e-8 * scale)
     np.testing.assert_allclose(lmp.velocity_m_s, ref.velocity_m_s, rtol=0,
                                atol=1e-8 * np.abs(ref.velocity_m_s).max())
+
+
+WALL_SCENE = dict(chain=[{"material": "steel316", "count": 3}, {"material": "ptfe", "count": 2},
+                         {"material": "steel316", "count": 2}],
+                  wall={"material": "steel316"}, gravity=9.81,
+                  added_force={"beads": [1], "force": 2.38},
+                  sensors={"top": 2, "soft": 4, "bottom": 7},
+                  # Samples 1000 steps apart: the sampled peak misses the true one.
+                  run={"duration": 3.0e-4, "timestep": 1.0e-8, "output_interval": 1.0e-5})
+
+
+@pytest.mark.lammps
+def test_lammps_wall_force_max_over_every_step_agrees_with_reference(make_model, tmp_path):
+    """LAMMPS tracks the largest wall force over every step inside its run (fix vector in
+    templates/effects/wall.lmp.j2), as the reference does in its loop."""
+    model = make_model(**WALL_SCENE)
+    ref = reference.simulate(model)
+    lmp = run_engine(model, "lammps", tmp_path)
+    assert lmp.wall_force_max_N > 2.38 + 1.0  # the pulse has reached the wall
+    # 1e-9: the two codes' wall forces differ by round-off (measured ~1e-11 relative here).
+    assert lmp.wall_force_max_N == pytest.approx(ref.wall_force_max_N, rel=1e-9)
+    # Exact step, unless round-off breaks a tie of two steps within 1e-9 of each other at
+    # the peak (the force changes by ~(dt/t_c)^2 ~ 1e-6 relative between steps there).
+    assert abs(lmp.wall_force_max_time_s - ref.wall_force_max_time_s) <= lmp.timestep_s * 1.5
+    assert lmp.wall_force_max_N >= lmp.wall_force_N.max()
+    assert lmp.wall_force_max_N > lmp.wall_force_N.max() * (1 + 1e-9)  # samples miss the peak
+
+
+@pytest.mark.lammps
+def test_lammps_split_types_and_no_wall_agree_with_reference(make_model, tmp_path):
+    """A model whose steel-steel contacts need two moduli (types split) runs in LAMMPS as in
+    the reference; with no wall both engines give a wall maximum of 0 at t = 0."""
+    model = _stiffened(make_model(chain=[{"material": "steel316", "count": 6}],
+                                  run={"duration": 1.0e-4, "timestep": 1.0e-8,
+                                       "output_interval": 1.0e-6}), contact=3)
+    ref = reference.simulate(model)
+    lmp = run_engine(model, "lammps", tmp_path)
+    scale = ref.contact_force_N.max()
+    assert lmp.contact_force_N[:, 3].max() > 0.1 * scale  # the stiffened contact was loaded
+    # 1e-8 of the largest force: round-off only, as in the small-chain test; one contact
+    # with the other type pair's modulus would be off by ~20 % of its force.
+    np.testing.assert_allclose(lmp.contact_force_N, ref.contact_force_N, rtol=0, atol=1e-8 * scale)
+    assert (lmp.wall_force_max_N, lmp.wall_force_max_time_s) == (0.0, 0.0)
+    assert (ref.wall_force_max_N, ref.wall_force_max_time_s) == (0.0, 0.0)
+
+
+@pytest.mark.lammps
+def test_lammps_on_two_ranks_agrees_with_one(make_model, tmp_path):
+    """mpiexec -n 2: the chain split between two ranks gives the same run to round-off."""
+    model = make_model(**WALL_SCENE)
+    render.render(model, tmp_path)
+    run.run(tmp_path, ranks=2)
+    two = dumps.parse(model, tmp_path)
+    assert "on 2 procs" in (tmp_path / paths.LAMMPS_LOG).read_text()
+    ref = reference.simulate(model)
+    scale = ref.contact_force_N.max()
+    # 1e-8 of the largest force: the same round-off bound as one rank (the order of the
+    # force sums may change across ranks).
+    np.testing.assert_allclose(two.contact_force_N, ref.contact_force_N, rtol=0, atol=1e-8 * scale)
+    # 1e-9: as in the one-rank test of the running maximum.
+    assert two.wall_force_max_N == pytest.approx(ref.wall_force_max_N, rel=1e-9)
+
+
+def test_missing_wall_maximum_is_a_clear_error(tmp_path):
+    log = tmp_path / paths.LAMMPS_LOG
+    log.write_text("wall_force_max_N 2.5 at_step 0 step 0\nLoop time of 1.0 on 1 procs\n")
+    with pytest.raises(EngineError, match="printed at the last step"):
+        dumps.wall_force_max(log, steps=100)  # only the step-0 line: the run did not finish
+    log.write_text("wall_force_max_N 2.5 at_step 0 step 0\nwall_force_max_N 4.5 at_step 7 step 100\n")
+    assert dumps.wall_force_max(log, steps=100) == (4.5, 7)
+
+
+def test_mpi_command_line():
+    assert run.command(1)[0].endswith("lmp")
+    assert run.command(2)[:3] == [run.mpiexec(), "-n", "2"]
+    with pytest.raises(EngineError, match="ranks >= 1"):
+        run.command(0)
 
 
 @pytest.mark.lammps

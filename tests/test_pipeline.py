@@ -15,6 +15,7 @@ from tests.helpers import snakemake
 pytestmark = pytest.mark.pipeline
 
 N_SCENES = len(list((REPO / "inputs/scenes").glob("*.yaml")))
+STUDY = yaml.safe_load((REPO / "inputs/studies/accuracy.yaml").read_text())
 
 
 def _job_count(output: str, rule: str) -> int:
@@ -38,10 +39,10 @@ def test_dry_run_plans_every_scene():
     result = snakemake("-n", "--forceall", "--quiet", "rules")
     assert result.returncode == 0, result.stderr
     out = result.stdout + result.stderr
-    for rule in ("integrate_reference", "integrate_perturbed", "render_lammps", "run_lammps",
-                 "parse_lammps", "compare", "scene_figures"):
+    for rule in ("reference_run", "lammps_run", "scene_outputs"):  # reference_run: and twin
         assert _job_count(out, rule) == N_SCENES
-    assert _job_count(out, "signals") == 3 * N_SCENES  # reference, perturbed, lammps
+    assert _job_count(out, "accuracy_scene") == len(STUDY["scenes"])
+    assert _job_count(out, "accuracy") == 1
     assert _job_count(out, "report") == 1
     assert _job_count(out, "summary_figures") == 2  # soft_energy, wall_forces
 
@@ -55,13 +56,13 @@ def test_lint_is_clean():
 def test_slurm_profile_dry_run():
     result = snakemake("-n", "--forceall", "--quiet", "rules", "--profile", "profiles/slurm")
     assert result.returncode == 0, result.stderr
-    assert _job_count(result.stdout + result.stderr, "run_lammps") == N_SCENES
+    assert _job_count(result.stdout + result.stderr, "lammps_run") == N_SCENES
 
 
 def _workspace(tmp_path, pipeline_config, scenes):
     """A pipeline workspace with its own copy of the code (so a test may touch it) and its
     own inputs; commands run with PYTHONPATH on it."""
-    for name in ("analysis", "templates"):
+    for name in ("analysis", "templates", "benchmarks"):
         shutil.copytree(REPO / name, tmp_path / name,
                         ignore=shutil.ignore_patterns("__pycache__"))
     (tmp_path / "envs").symlink_to(REPO / "envs")
@@ -69,6 +70,10 @@ def _workspace(tmp_path, pipeline_config, scenes):
     shutil.copytree(REPO / "inputs/schemas", tmp_path / "inputs/schemas")
     shutil.copy(REPO / "inputs/materials.yaml", tmp_path / "inputs")
     shutil.copy(REPO / "Snakefile", tmp_path)
+    (tmp_path / "inputs/studies").mkdir()
+    shutil.copy(REPO / "inputs/studies/error_model.json", tmp_path / "inputs/studies")
+    study = {**STUDY, "scenes": sorted(scenes), **TINY_STUDY}  # the given scenes only
+    (tmp_path / "inputs/studies/accuracy.yaml").write_text(yaml.safe_dump(study))
     (tmp_path / "inputs/pipeline.yaml").write_text(yaml.safe_dump(pipeline_config))
     for name, data in scenes.items():
         (tmp_path / f"inputs/scenes/{name}.yaml").write_text(yaml.safe_dump(data))
@@ -82,6 +87,13 @@ TINY = {"name": "tiny", "bead_diameter": 4.76e-3,
         "wall": {"material": "steel316"}, "gravity": 9.81,
         "sensors": {"top": 2, "soft": 4, "bottom": 7},
         "run": {"duration": 2.0e-4, "timestep": 1.0e-8, "output_interval": 1.0e-6}}
+
+
+# The tiny workspace's accuracy study: few timesteps and tolerances, so it runs in seconds.
+TINY_STUDY = {"timesteps": {"smallest": 1.0e-8, "largest": 1.0e-6},
+              "adaptive_tolerances": [1.0e-8],
+              "converged": {"tolerance": 1.0e-11, "richardson_timesteps": [2.0e-8, 1.0e-8]},
+              "output_intervals": {"timestep": 1.0e-8, "intervals": [1.0e-7, 1.0e-6]}}
 
 
 def _rule_inputs(work, env) -> dict[str, tuple[str, set[str]]]:
@@ -100,7 +112,9 @@ def _rule_inputs(work, env) -> dict[str, tuple[str, set[str]]]:
 @pytest.mark.slow
 @pytest.mark.lammps
 def test_tiny_end_to_end_run_with_derived_code_inputs(tmp_path):
-    work = _workspace(tmp_path / "work", {"scenes": "all"}, {"tiny": TINY})
+    work = _workspace(tmp_path / "work", {"scenes": ["tiny"], "cost_sizes": [32]}, {"tiny": TINY})
+    for name in ("uniform_steel_solitary", "double_container_precompressed_solitary"):
+        shutil.copy(REPO / f"inputs/scenes/{name}.yaml", work / "inputs/scenes")  # the benchmark's
     record = tmp_path / "imports"
     env = {"PYTHONPATH": str(work), RECORD_MODULES: str(record)}
     first = snakemake("--cores", "2", cwd=work, env=env)
@@ -109,9 +123,8 @@ def test_tiny_end_to_end_run_with_derived_code_inputs(tmp_path):
     assert comparison["wall_peak_agrees"] and not comparison["chaotic"]
     report = (work / "results/report.md").read_text()
     assert "| tiny |" in report and "figures/forces.png" in report
-    for figure in ("forces", "space_time"):
-        for ext in ("png", "pdf"):
-            assert (work / f"results/tiny/figures/{figure}.{ext}").stat().st_size > 1000
+    for figure in ("forces", "space_time"):  # PNG only (figures.SCENE_FORMATS)
+        assert (work / f"results/tiny/figures/{figure}.png").stat().st_size > 1000
 
     # Every module a step imported on this real run is among its rule's inputs.
     rules = _rule_inputs(work, env)
@@ -128,23 +141,24 @@ def test_tiny_end_to_end_run_with_derived_code_inputs(tmp_path):
             missing = [m for m in recorded["modules"]
                        if str(module_file(m).relative_to(REPO)) not in inputs]
             assert not missing, f"rule {rule} lacks code inputs {missing}"
-    assert {"integrate", "render", "run_lammps", "parse", "signals", "compare", "scene_figures",
+    assert {"reference_run", "lammps_run", "scene_outputs", "accuracy_scene", "accuracy",
             "report"} <= steps_seen
+    rows = (work / "results/accuracy/accuracy.csv").read_text()
+    assert rows.count("\ntiny,") >= 8  # the sweeps ran (3 methods, tolerance, intervals)
 
     again = snakemake("--cores", "2", cwd=work, env=env)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
 
-    # Editing the dump reader replans the parse and what follows it, nothing before it.
-    # (An edit, not a touch: Snakemake skips inputs whose mtime changed but checksum did not.)
+    # Editing the dump reader replans the LAMMPS run and what follows it, not the reference
+    # runs. (An edit, not a touch: Snakemake skips inputs whose mtime changed but checksum
+    # did not.)
     dumps = work / "analysis/engines/lammps/dumps.py"
     dumps.write_text(dumps.read_text() + "# edited\n")
     plan = snakemake("-n", "--quiet", "rules", cwd=work, env=env)
     assert plan.returncode == 0, plan.stderr
     planned = _planned_rules(plan.stdout + plan.stderr)
-    assert {"parse_lammps", "signals", "compare", "scene_figures", "report"} <= planned
-    assert not planned & {"integrate_reference", "integrate_perturbed", "render_lammps",
-                          "run_lammps"}
-    assert _job_count(plan.stdout + plan.stderr, "signals") == 1  # the LAMMPS run's only
+    assert {"lammps_run", "scene_outputs", "accuracy_scene", "report"} <= planned
+    assert "reference_run" not in planned
 
 
 @pytest.mark.parametrize("config,words", [({"scenes": ["nope"]}, "unknown scene(s) nope"),
@@ -164,4 +178,4 @@ def test_a_scene_file_with_a_bad_name_is_reported_and_the_others_still_plan(tmp_
     assert result.returncode == 0, result.stderr
     out = result.stdout + result.stderr
     assert "inputs/scenes/my scene.yaml" in out and "rename the file" in out
-    assert _job_count(out, "integrate_reference") == 1  # tiny still runs
+    assert _job_count(out, "reference_run") == 1  # tiny still runs

@@ -1,18 +1,40 @@
 """What a run will cost before it starts: time and memory, from steps, bodies and samples.
 
-Per-step costs measured on this project's 2-core machine (benchmarks/reference_step.py,
-README "Speed"): the reference about 70 ns per step on 33 bodies, i.e. ~2.2 ns per body and
-step; LAMMPS about 3 us per step on the same chain plus its dumps. The estimates are rough
-(a factor of 2) and exist to refuse runs that could never finish or fit, not to time them.
+The figures are measured on this project's 2-core machine by benchmarks/scale.py
+(analysis.engines.scaling) on uniform steel chains of 32 to 100 000 beads, one MPI rank:
+
+- reference: 1.5-4 ns per body and step (63 ns per step on 33 bodies, 0.4 ms on 100 001:
+  the arrays leave the cache); ~1 kB per body for the model and its build.
+- LAMMPS: 2.7-3.2 us per step on 33 bodies, 70-110 ns per body and step from 1000 to
+  100 000 beads (pair granular ~60 %, the fixes ~20 %), modelled as 1 us + 80 ns per body;
+  each dump frame ~3-4 us per body to write and ~6-7 us per body to read back
+  (dumps.parse); set-up ~0.2 s plus ~20 us per body (rendering the data file, read_data,
+  neighbour lists). Two MPI ranks gave 0.3-1.5x the speed of one on this shared machine;
+  the estimates assume one. Memory: ~50 MB for the process (the wheel's Python launcher
+  and lmp), ~1 kB per atom, 16 bytes per step for the wall's running maximum (fix vector),
+  and ~200 bytes per sampled value while the dumps are read (pandas and MDAnalysis
+  tables). One atom type per contact law keeps LAMMPS' per-type-pair tables at a few
+  types whatever the length (one type per body made them grow as N^2: 4.5 GB at 10 000
+  beads, and 32 000 beads failed to allocate).
+
+The estimates are rough (a factor of 2) and exist to refuse runs that could never finish or
+fit, not to time them.
 """
 
 from analysis.setup.scenes import Scene
 
-REFERENCE_NS_PER_BODY_STEP = 2.2
-LAMMPS_NS_PER_STEP = 3000.0
-LAMMPS_NS_PER_BODY_STEP = 20.0
-LAMMPS_BYTES_PER_TYPE_PAIR = 45.0  # per-type-pair tables: one type per body (4.5 GB at 1e4)
-BYTES_PER_VALUE = 8 * 4            # each sampled float64, held ~4 times (arrays, tables, CSV)
+REFERENCE_NS_PER_BODY_STEP = 3.0
+REFERENCE_BYTES_PER_BODY = 1000.0
+LAMMPS_NS_PER_STEP = 1000.0
+LAMMPS_NS_PER_BODY_STEP = 80.0
+LAMMPS_NS_PER_BODY_FRAME = 4000.0 + 7000.0  # write the dump frame, then read it back
+LAMMPS_SETUP_S = 0.2
+LAMMPS_SETUP_NS_PER_BODY = 20_000.0
+LAMMPS_BASE_BYTES = 50e6
+LAMMPS_BYTES_PER_BODY = 1000.0
+LAMMPS_BYTES_PER_STEP = 16.0           # the wall force and a step counter, every step
+LAMMPS_BYTES_PER_SAMPLED_VALUE = 200.0  # reading the dumps
+BYTES_PER_VALUE = 8 * 4                 # each sampled float64, held ~4 times (arrays, tables, CSV)
 
 
 def samples(scene: Scene) -> int:
@@ -24,11 +46,18 @@ def seconds(scene: Scene, engine: str) -> float:
     steps, n = scene.run.steps, scene.bead_count + 1
     if engine == "reference":
         return steps * n * REFERENCE_NS_PER_BODY_STEP * 1e-9
-    return steps * (LAMMPS_NS_PER_STEP + n * LAMMPS_NS_PER_BODY_STEP) * 1e-9
+    return (LAMMPS_SETUP_S + n * LAMMPS_SETUP_NS_PER_BODY * 1e-9
+            + steps * (LAMMPS_NS_PER_STEP + n * LAMMPS_NS_PER_BODY_STEP) * 1e-9
+            + samples(scene) * n * LAMMPS_NS_PER_BODY_FRAME * 1e-9)
 
 
 def memory_bytes(scene: Scene, engine: str) -> float:
     """Estimated memory (bytes), from the scene alone (before its model is built)."""
     n = scene.bead_count + 1
-    sampled = samples(scene) * (3 * n + 1) * BYTES_PER_VALUE  # z, v, contact forces, wall
-    return sampled + (n * n * LAMMPS_BYTES_PER_TYPE_PAIR if engine == "lammps" else 0.0)
+    values = samples(scene) * (3 * n + 1)  # z, v, contact forces, wall
+    held = values * BYTES_PER_VALUE + n * REFERENCE_BYTES_PER_BODY
+    if engine == "reference":
+        return held
+    wall = LAMMPS_BYTES_PER_STEP * scene.run.steps if scene.wall is not None else 0.0
+    return (held + LAMMPS_BASE_BYTES + n * LAMMPS_BYTES_PER_BODY + wall
+            + values * LAMMPS_BYTES_PER_SAMPLED_VALUE)

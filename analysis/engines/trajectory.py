@@ -1,10 +1,14 @@
 """The Trajectory both engines produce, and from which every observable is computed."""
 
-from dataclasses import dataclass, fields
+import zipfile
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 ENGINES = ("reference", "lammps")  # the codes that produce a Trajectory
+# The time integrators: velocity Verlet (both engines; LAMMPS' fix nve), the fourth-order
+# symplectic triple-jump composition of it (reference), the adaptive DOP853 (reference).
+INTEGRATORS = ("verlet", "yoshida4", "adaptive")
 
 
 @dataclass(frozen=True, eq=False)
@@ -24,10 +28,27 @@ class Trajectory:
     timestep_s: float
     steps: int
     wall_clock_s: float           # s integrating: the compiled loop (reference), Loop time (LAMMPS)
+    # The largest wall force over every step (not only the samples), tracked inside the
+    # engine's loop, and when: the wall peak does not depend on the output interval.
+    wall_force_max_N: float
+    wall_force_max_time_s: float
+    integrator: str = "verlet"    # a name of INTEGRATORS
+
+    def rows(self, index) -> "Trajectory":
+        """The same run restricted to the samples index (a slice or an index array)."""
+        return replace(self, time_s=self.time_s[index], position_m=self.position_m[index],
+                       velocity_m_s=self.velocity_m_s[index],
+                       contact_force_N=self.contact_force_N[index],
+                       wall_force_N=self.wall_force_N[index])
 
     def save(self, path) -> None:
-        with open(path, "wb") as fh:  # a file object: numpy would append .npz to a bare name
-            np.savez_compressed(fh, **{f.name: getattr(self, f.name) for f in fields(self)})
+        """An .npz (np.load reads it) deflated at level 1: on a shock run's trajectory 0.18 s
+        to write against 0.27 s for np.savez_compressed's level 6, for the same size (0.3 %)."""
+        with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=1) as zf:
+            for f in fields(self):
+                with zf.open(f"{f.name}.npy", "w", force_zip64=True) as member:
+                    np.lib.format.write_array(member, np.asarray(getattr(self, f.name)),
+                                              allow_pickle=False)
 
     @classmethod
     def load(cls, path) -> "Trajectory":

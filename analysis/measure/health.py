@@ -54,8 +54,7 @@ def check(model: ChainModel, traj: Trajectory, start: int = 0) -> None:
     finite = np.all([np.isfinite(a).reshape(t.size, -1).all(axis=1) for a in arrays], axis=0)
     if not finite.all():
         problems.append((int(np.argmin(finite)), "a position, speed or force is not finite"))
-    sub = Trajectory(traj.engine, t, *arrays, traj.wall_force_N[rows], traj.timestep_s,
-                     traj.steps, traj.wall_clock_s)
+    sub = traj.rows(rows)
     with np.errstate(invalid="ignore"):
         ratio = _overlaps(model, sub)
         passed = np.argwhere(ratio > 2.0)  # centres crossed: overlap beyond both radii
@@ -71,10 +70,7 @@ def check(model: ChainModel, traj: Trajectory, start: int = 0) -> None:
     scale = energy_scale(model)
     if scale > 0 and finite.all():
         total = observables.energies(model, sub)["energy_total_J"]
-        first = observables.energies(model, Trajectory(
-            traj.engine, traj.time_s[:1], traj.position_m[:1], traj.velocity_m_s[:1],
-            traj.contact_force_N[:1], traj.wall_force_N[:1], traj.timestep_s, traj.steps,
-            traj.wall_clock_s))["energy_total_J"][0]
+        first = observables.energies(model, traj.rows(slice(0, 1)))["energy_total_J"][0]
         drift = np.abs(total - first) / scale
         if (drift > ENERGY_BOUND).any():
             i = int(np.argmax(drift > ENERGY_BOUND))

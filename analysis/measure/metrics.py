@@ -6,7 +6,6 @@ report quotes the docstrings of these functions as the methods under its table.
 """
 
 import numpy as np
-from scipy.signal import find_peaks
 
 PULSE_LEVEL = 0.1  # fraction of a pulse's peak that bounds it (arrival, width, train)
 
@@ -31,6 +30,7 @@ def first_pulse(force):
     """Index of the first pulse's peak: the first local maximum of the dynamic force that
     reaches half of its largest value."""
     x = dynamic(force)
+    from scipy.signal import find_peaks  # here: scipy costs 0.5 s to import, most steps skip it
     peaks, _ = find_peaks(x, height=0.5 * x.max())
     return int(peaks[0]) if peaks.size else int(np.argmax(x))
 
@@ -76,6 +76,7 @@ def pulse_count(t, force, prominence=0.2) -> int:
     """Number of separate pulses: local maxima of the dynamic force standing out from
     their surroundings by at least 20 % of the largest value (scipy.signal.find_peaks)."""
     x = dynamic(force)
+    from scipy.signal import find_peaks
     peaks, _ = find_peaks(x, prominence=prominence * x.max())
     return int(peaks.size)
 

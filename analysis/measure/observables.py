@@ -93,18 +93,29 @@ def soft_energy_fraction(model: ChainModel, table: pd.DataFrame, material: str =
     return table[columns].sum(axis=1).to_numpy() / model.striker_energy()
 
 
+def step_wall_peak(traj: Trajectory) -> tuple[float, float]:
+    """Wall peak: the largest rise of the wall force above its value at t = 0 (N), over every
+    step of the run (tracked inside the engine's loop), and when (s). It does not depend on
+    the output interval."""
+    return traj.wall_force_max_N - float(traj.wall_force_N[0]), traj.wall_force_max_time_s
+
+
 def wall_peak(table: pd.DataFrame) -> tuple[float, float]:
-    """Wall peak: the largest rise of the wall force above its value at t = 0 (N), over the
-    output samples, and when (s)."""
+    """Sampled wall peak: the largest rise of the wall force above its value at t = 0 (N), over
+    the output samples, and when (s). Below the step wall peak by up to the force's change
+    over half an output interval (1.3e-4 relative at 0.5 us on the double container)."""
     rise = table["wall_N"].to_numpy() - table["wall_N"].iloc[0]
     i = int(np.argmax(rise))
     return float(rise[i]), float(table["time_s"].iloc[i])
 
 
 def summary(model: ChainModel, traj: Trajectory, table: pd.DataFrame) -> dict:
-    peak, when = wall_peak(table)
-    return {"scene": model.scene.name, "engine": traj.engine, "wall_peak_N": peak,
-            "wall_peak_time_s": when, "timestep_s": traj.timestep_s, "steps": traj.steps,
+    peak, when = step_wall_peak(traj)
+    sampled, sampled_when = wall_peak(table)
+    return {"scene": model.scene.name, "engine": traj.engine, "integrator": traj.integrator,
+            "wall_peak_N": peak, "wall_peak_time_s": when, "sampled_wall_peak_N": sampled,
+            "sampled_wall_peak_time_s": sampled_when, "timestep_s": traj.timestep_s,
+            "output_interval_s": model.scene.run.output_interval, "steps": traj.steps,
             "wall_clock_s": traj.wall_clock_s, "striker_energy_J": model.striker_energy(),
             "striker_velocity_m_s": float(-model.velocity[0]),
             "samples": int(traj.time_s.size)}

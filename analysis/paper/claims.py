@@ -66,7 +66,7 @@ class Claim:
 # ---- measurements: functions of one Run -------------------------------------------------
 
 def wall_peak(run: Run) -> float:
-    return observables.wall_peak(run.signals)[0]
+    return observables.step_wall_peak(run.trajectory)[0]
 
 
 def on_signal(column: str, metric: Callable) -> Callable[[Run], float]:

@@ -22,9 +22,12 @@ ENGINE_STYLE = {"lammps": {"color": "C0", "lw": 1.2, "label": "LAMMPS"},
                 "reference": {"color": "k", "lw": 0.7, "ls": "--", "label": "reference"}}
 
 
-def save(fig, base: Path) -> list[Path]:
-    """Write base.png and base.pdf; return both paths."""
-    paths = [Path(f"{base}.png"), Path(f"{base}.pdf")]
+SCENE_FORMATS = ("png",)  # a scene's own figures: PNG only (a PDF of 10^5 points costs 0.4 s)
+
+
+def save(fig, base: Path, formats=("png", "pdf")) -> list[Path]:
+    """Write base.<format> for each format; return the paths."""
+    paths = [Path(f"{base}.{ext}") for ext in formats]
     for path in paths:
         atomic_write(path, lambda p, fmt=path.suffix[1:]: fig.savefig(p, format=fmt))
     plt.close(fig)
@@ -59,7 +62,7 @@ def force_stack(results: RunSource, scene: str, base: Path, horizon: float | Non
     ax.set_title(f"{scene}: sensor and wall forces")
     ax.legend(loc="upper right", fontsize=8)
     ax.set_xlim(0, tables["reference"]["time_s"].iloc[-1] * US)
-    return save(fig, base)
+    return save(fig, base, SCENE_FORMATS)
 
 
 def space_time(results: RunSource, scene: str, base: Path, engine: str = "lammps"):
@@ -78,7 +81,7 @@ def space_time(results: RunSource, scene: str, base: Path, engine: str = "lammps
     ax.set_xlabel("time (us)")
     ax.set_ylabel("contact (0 = striker / bead 1)")
     ax.set_title(f"{scene}: contact forces along the chain ({engine})")
-    return save(fig, base)
+    return save(fig, base, SCENE_FORMATS)
 
 
 SOFT_ENERGY_SCENES = ["single_container_solitary", "double_container_solitary",

@@ -5,11 +5,12 @@ from pathlib import Path
 
 from analysis.files import write_json, write_text
 from analysis.measure import compare, metrics, observables
-from analysis.paper import claims
+from analysis.paper import accuracy_report, claims
 from analysis.templating import render
 
 # How each quantity is measured: the report quotes these functions' docstrings.
-METHODS = [("Wall peak", observables.wall_peak),
+METHODS = [("Wall peak", observables.step_wall_peak),
+           ("Sampled wall peak", observables.wall_peak),
            ("Arrival", metrics.arrival_time), ("Pulse length", metrics.pulse_width),
            ("Train length", metrics.train_duration), ("Rise time", metrics.rise_time),
            ("Pulse count", metrics.pulse_count), ("Force impulse", metrics.impulse),
@@ -38,6 +39,9 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
                      "path": str(Path(f).relative_to(Path(out).parent))} for f in figures],
         "striker": {"drop_height_m": striker.drop_height or 0.0,
                     "velocity_m_s": striker.velocity},
+        # the accuracy study's section, when the run source is a results folder that has it
+        "accuracy": (accuracy_report.context(results.root, out) if hasattr(results, "root")
+                     else None),
     }, rows
 
 

@@ -28,6 +28,7 @@ DATA = {
                                        paths.TEMPLATES / "chain.data.j2",
                                        *sorted((paths.TEMPLATES / "effects").glob("*.lmp.j2"))],
     "analysis.paper.report": [paths.TEMPLATES / "report.md.j2"],
+    "analysis.measure.auto_timestep": [paths.ERROR_MODEL],
 }
 
 
@@ -100,11 +101,33 @@ def _step_functions(step: str) -> list[ast.FunctionDef]:
     return [functions[name] for name in sorted(seen)]
 
 
+def _steps_called_by(module: str) -> set[str]:
+    """The steps functions a module other than steps calls, as ``steps.<name>``."""
+    functions = {n.name for n in _tree(STEPS).body if isinstance(n, ast.FunctionDef)}
+    return {n.attr for n in ast.walk(_tree(module)) if isinstance(n, ast.Attribute)
+            and isinstance(n.value, ast.Name) and n.value.id == "steps"} & functions
+
+
 def step_modules(step: str) -> set[str]:
-    """Every project module the step may import."""
+    """Every project module the step may import: a module the step reaches that calls back
+    into steps (``steps.<name>``) brings in those functions' imports too."""
     step_imports = _module_level(STEPS) | _imported(_step_functions(step))
     entry = set().union(*(_module_level(m) for m in ENTRY))
-    return closure(set(ENTRY) | entry | {STEPS}, expanded={STEPS: step_imports})
+    while True:
+        modules = closure(set(ENTRY) | entry | {STEPS}, expanded={STEPS: step_imports})
+        called = set().union(*(_steps_called_by(m) for m in modules - {STEPS, *ENTRY}))
+        more = set().union(*(_imported(_step_functions(name)) for name in called))
+        if more <= step_imports:
+            return modules
+        step_imports |= more
+
+
+def module_files(modules) -> list[str]:
+    """The files of these modules and of everything they import, relative to the repository:
+    the code inputs of a rule that runs a script outside the steps (e.g. a benchmark)."""
+    found = closure(set(modules))
+    files = {module_file(m) for m in found} | {f for m in found for f in DATA.get(m, [])}
+    return sorted(str(Path(f).relative_to(paths.REPO)) for f in files)
 
 
 def step_files(step: str) -> list[str]:

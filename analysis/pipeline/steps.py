@@ -14,6 +14,7 @@ rule exactly the code it depends on.
 """
 
 import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -68,11 +69,17 @@ def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key
     return model
 
 
-def run_reference(model, check: bool = True):
+def run_reference(model, check: bool = True, integrator: str = "verlet"):
     """The reference trajectory, checked as it goes by analysis.measure.health (RunError),
     with a progress line on a terminal."""
-    from analysis.engines import reference
     from analysis.measure import health
+    if integrator == "adaptive":
+        from analysis.engines import adaptive
+        traj = adaptive.simulate(model)
+        if check:
+            health.check(model, traj)
+        return traj
+    from analysis.engines import reference
     end = model.scene.run.duration
     show = sys.stderr.isatty()
 
@@ -84,7 +91,7 @@ def run_reference(model, check: bool = True):
             print(f"\rreference: {done / end:6.1%}  t = {done:.4g} s of {end:.4g} s", end="",
                   file=sys.stderr, flush=True)
 
-    traj = reference.simulate(model, on_chunk=on_chunk)
+    traj = reference.simulate(model, on_chunk=on_chunk, integrator=integrator)
     if show:
         print(file=sys.stderr)
     return traj
@@ -102,11 +109,24 @@ def run_lammps_engine(model, workdir, check: bool = True):
     return traj
 
 
-def run_engine(model, engine: str, workdir=None, check: bool = True):
+def check_integrator(engine: str, integrator: str, path, key: str = "--integrator") -> None:
+    """LAMMPS integrates with velocity Verlet only (fix nve); the reference with any."""
+    from analysis.engines.trajectory import INTEGRATORS
+    from analysis.errors import InputError
+    if integrator not in INTEGRATORS:
+        raise InputError(path, key, f"unknown integrator {integrator!r}",
+                         f"choose one of {', '.join(INTEGRATORS)}")
+    if engine == "lammps" and integrator != "verlet":
+        raise InputError(path, key, f"LAMMPS integrates with velocity Verlet (fix nve) only, "
+                         f"not {integrator}", "use --engine reference, or --integrator verlet")
+
+
+def run_engine(model, engine: str, workdir=None, check: bool = True, integrator="verlet"):
     """Trajectory of the model in one engine; LAMMPS keeps its files in workdir (required)."""
     from analysis.engines.trajectory import ENGINES
+    check_integrator(engine, integrator, model.scene.path)
     if engine == "reference":
-        return run_reference(model, check)
+        return run_reference(model, check, integrator)
     if engine == "lammps":
         return run_lammps_engine(model, workdir, check)
     raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
@@ -148,9 +168,9 @@ def write_signals(model, traj, out, extra: dict | None = None, table=None) -> di
     from analysis.measure import observables
     table = observables.signals(model, traj) if table is None else table
     summary = {**observables.summary(model, traj, table), **(extra or {})}
-    atomic_write(Path(out) / "signals.csv",
+    atomic_write(paths.signals_in(out),
                  lambda p: table.to_csv(p, index=False, float_format="%.17g"))
-    write_json(Path(out) / "summary.json", summary)
+    write_json(paths.summary_in(out), summary)
     return summary
 
 
@@ -166,32 +186,62 @@ def output_folder(out, key: str = "--out") -> Path:
     return out
 
 
+AUTO = "auto"  # --timestep auto: the largest timestep the error model gives for a tolerance
+TOLERANCE = 1e-4  # default wall-peak tolerance of --timestep auto
+
+
+def auto_scene(scene, tolerance: float, integrator: str):
+    """The scene at the timestep the accuracy study's error model recommends for a wall-peak
+    tolerance, checked on the scene (analysis.measure.auto_timestep), and what the summary
+    records of the choice."""
+    from analysis.errors import InputError
+    from analysis.measure import auto_timestep
+    from analysis.model import chain
+    if not (math.isfinite(tolerance) and 0.0 < tolerance < 1.0):
+        raise InputError(scene.path, "--tolerance", f"{tolerance!r} is not a relative error "
+                         "between 0 and 1", "give e.g. --tolerance 1e-4")
+    choice = auto_timestep.verified_timestep(chain.build(scene), tolerance, integrator)
+    chosen = {"tolerance": tolerance, **{k: v for k, v in choice.items() if k != "timestep_s"}}
+    return scene.with_run(timestep=choice["timestep_s"]), chosen
+
+
 def simulate(scene_path, engine: str, out, timestep=None, duration=None,
-             max_hours: float = MAX_HOURS) -> dict:
+             max_hours: float = MAX_HOURS, integrator: str = "verlet",
+             tolerance: float = TOLERANCE) -> dict:
     """Simulate the scene; write out/trajectory.npz, out/signals.csv and out/summary.json
     (and, for LAMMPS, its input, data, log and dumps in out/run/).
 
-    All files are written into a folder beside out that replaces it only when complete
-    (files.staged_dir). The summary carries the predictability horizon (from a reference
-    twin run with the striker's speed perturbed) and a list of warnings, each also printed
-    to stderr."""
+    timestep AUTO picks the largest timestep the accuracy study's error model predicts to
+    give the wall peak within tolerance (relative). All files are written into a folder
+    beside out that replaces it only when complete (files.staged_dir). The summary carries
+    the predictability horizon (from a reference twin run with the striker's speed
+    perturbed) and a list of warnings, each also printed to stderr."""
     from analysis.files import staged_dir
     from analysis.measure import health, observables
+    auto = timestep == AUTO
     key = "--timestep" if timestep is not None else "run.timestep"
-    scene = load_scene(scene_path, timestep, duration)
+    scene = load_scene(scene_path, None if auto else timestep, duration)
+    check_integrator(engine, integrator, scene.path)
+    chosen = {}
+    if auto:
+        scene, chosen = auto_scene(scene, tolerance, integrator)
     model = checked_model(scene, engine, max_hours, key)  # a refused run leaves nothing
     out = output_folder(out)
     with staged_dir(out) as tmp:
-        traj = run_engine(model, engine, tmp / "run")
-        table = observables.signals(model, traj)
+        traj, table = _run_into(model, engine, tmp, integrator)
         reference_table = table if engine == "reference" else observables.signals(
             model, run_reference(model))
         horizon = predictability_horizon(model, reference_table)
-        found = warnings_of(model, traj, horizon, observables.wall_peak(table)[1])
+        found = warnings_of(model, traj, horizon, observables.step_wall_peak(traj)[1])
+        if chosen and not chosen["verified"]:
+            found.append(f"--timestep auto: the wall peak's error at {model.scene.run.timestep:g} "
+                         f"s is estimated at {chosen['estimated_wall_peak_rel_error']:.2g}, over "
+                         f"the tolerance {tolerance:g}, after halving checks (a chaotic scene "
+                         "amplifies every error; see the predictability horizon)")
         overlap, where = health.largest_overlap(model, traj)
-        save_trajectory(traj, tmp / "trajectory.npz")
         summary = write_signals(model, traj, tmp, {
-            "predictability_horizon_s": horizon, "energy_drift": health.energy_drift(model, table),
+            **chosen, "predictability_horizon_s": horizon,
+            "energy_drift": health.energy_drift(model, table),
             "largest_overlap_ratio": overlap, "largest_overlap_at": where, "warnings": found},
             table)
     for line in found:
@@ -199,13 +249,63 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
     return summary
 
 
-def integrate(scene_path, out, perturb: float = 0.0, timestep=None, duration=None) -> None:
+def _run_into(model, engine: str, folder: Path, integrator: str = "verlet"):
+    """Run the model in folder (LAMMPS' files in folder/run) and save its trajectory; return
+    the trajectory and its signals table."""
+    traj = run_engine(model, engine, folder / "run", integrator=integrator)
+    return traj, _saved(model, traj, folder)
+
+
+def _saved(model, traj, folder: Path):
+    """Save the trajectory in folder; return its signals table."""
+    from analysis.measure import observables
+    save_trajectory(traj, paths.trajectory_in(folder))
+    return observables.signals(model, traj)
+
+
+def _write_run(model, folder, engine_run) -> dict:
+    """A pipeline run folder (trajectory.npz, signals.csv, summary.json), staged:
+    engine_run(tmp) gives the trajectory."""
+    from analysis.files import staged_dir
+    with staged_dir(output_folder(folder)) as tmp:
+        traj = engine_run(tmp)
+        return write_signals(model, traj, tmp, table=_saved(model, traj, tmp))
+
+
+def reference_run(scene_path, out, twin_out=None) -> dict:
+    """The pipeline's reference run of a scene into the run folder out, and, into twin_out,
+    its twin with the striker's speed scaled by 1 + PERTURBATION (the predictability check),
+    in the same process (the kernel is loaded once). Both are refused before either is
+    written if the guards refuse them."""
+    from analysis.measure import compare
+    from analysis.setup import scenes
+    scene = load_scene(scene_path)
+    runs = [(scene, out)]
+    if twin_out is not None:
+        runs.append((scenes.with_striker_speed_scaled(scene, 1.0 + compare.PERTURBATION),
+                     twin_out))
+    models = [(checked_model(s, "reference"), folder) for s, folder in runs]
+    summaries = [_write_run(model, folder, lambda tmp, m=model: run_reference(m))
+                 for model, folder in models]
+    return summaries[0]
+
+
+def lammps_run(scene_path, out) -> dict:
+    """The pipeline's LAMMPS run of a scene into the run folder out (its input, data, log
+    and dumps in out/run/)."""
+    model = checked_model(load_scene(scene_path), "lammps")
+    return _write_run(model, out, lambda tmp: run_lammps_engine(model, tmp / "run"))
+
+
+def integrate(scene_path, out, perturb: float = 0.0, timestep=None, duration=None,
+              integrator: str = "verlet") -> None:
     """The reference trajectory; perturb scales the striker's speed by 1 + perturb."""
     from analysis.setup import scenes
     scene = load_scene(scene_path, timestep, duration)
+    check_integrator("reference", integrator, scene.path)
     if perturb:
         scene = scenes.with_striker_speed_scaled(scene, 1.0 + perturb)
-    save_trajectory(run_reference(checked_model(scene, "reference")), out)
+    save_trajectory(run_reference(checked_model(scene, "reference"), integrator=integrator), out)
 
 
 def render(scene_path, out, timestep=None, duration=None) -> None:
@@ -238,7 +338,8 @@ def signals(scene_path, trajectory, out, timestep=None, duration=None) -> dict:
 def _read_run(folder):
     import pandas as pd
     folder = Path(folder)
-    return pd.read_csv(folder / "signals.csv"), json.loads((folder / "summary.json").read_text())
+    return (pd.read_csv(paths.signals_in(folder)),
+            json.loads(paths.summary_in(folder).read_text()))
 
 
 def compare(lammps_dir, reference_dir, perturbed_dir, out) -> dict:
@@ -248,6 +349,17 @@ def compare(lammps_dir, reference_dir, perturbed_dir, out) -> dict:
     sig_p, _ = _read_run(perturbed_dir)
     result = engines.compare(sig_l, sig_r, sig_p, sum_l, sum_r)
     write_json(out, result)
+    return result
+
+
+def scene_outputs(scene_path, results) -> dict:
+    """What follows a scene's three runs, in one process: the comparison, then the figures."""
+    name = Path(scene_path).stem
+    result = compare(paths.run_dir(results, name, "lammps"),
+                     paths.run_dir(results, name, "reference"),
+                     paths.run_dir(results, name, "perturbed"), paths.comparison(results, name))
+    scene_figures(scene_path, results, paths.scene_figure(results, name, "forces", "png").parent,
+                  paths.comparison(results, name))
     return result
 
 
@@ -285,3 +397,36 @@ def calibrate(scene_path, target_wall_peak: float) -> tuple[float, float]:
     from analysis.paper.calibration import calibrate_drop_height
     from analysis.setup import scenes
     return calibrate_drop_height(scenes.load(scene_path), target_wall_peak)
+
+
+def accuracy_scene(scene_path, config_path, out_csv, out_json) -> None:
+    """The accuracy study of one scene: its rows (csv) and converged answer (json)."""
+    from analysis.pipeline import accuracy_study
+    table, converged = accuracy_study.study_scene(scene_path,
+                                                  accuracy_study.load_config(config_path))
+    atomic_write(out_csv, lambda p: table.to_csv(p, index=False, float_format="%.17g"))
+    write_json(out_json, converged)
+
+
+def accuracy(scene_names, config_path, results, costs_csv, out_dir) -> dict:
+    """The study across scenes: accuracy.csv, converged.json, the error model and figures (with
+    the cost against chain length measured by benchmarks/scale.py, costs_csv)."""
+    import pandas as pd
+
+    from analysis.measure import accuracy as errors
+    from analysis.paper import accuracy_figures
+    from analysis.pipeline import accuracy_study
+    config = accuracy_study.load_config(config_path)
+    out = Path(out_dir)
+    table = pd.concat([pd.read_csv(paths.accuracy_scene(results, s, "csv")) for s in scene_names],
+                      ignore_index=True)
+    converged = {s: json.loads(paths.accuracy_scene(results, s, "json").read_text())
+                 for s in scene_names}
+    model = errors.fit_error_model(table[(table["sweep"] == "timestep")
+                                         & (table["status"] == "ok")])
+    atomic_write(out / "accuracy.csv", lambda p: table.to_csv(p, index=False,
+                                                               float_format="%.17g"))
+    write_json(out / "converged.json", converged)
+    write_json(out / "error_model.json", model)
+    accuracy_figures.write_all(table, config, pd.read_csv(costs_csv), out)
+    return model

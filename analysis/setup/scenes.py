@@ -77,12 +77,15 @@ class Scene:
     def bead_count(self) -> int:
         return sum(section.count for section in self.chain)
 
-    def with_run(self, timestep: float | None = None, duration: float | None = None) -> "Scene":
-        """The same scene with another timestep or duration (output interval unchanged)."""
+    def with_run(self, timestep: float | None = None, duration: float | None = None,
+                 output_interval: float | None = None) -> "Scene":
+        """The same scene with another timestep, duration or output interval."""
         run = Run(duration=self.run.duration if duration is None else duration,
                   timestep=self.run.timestep if timestep is None else timestep,
-                  output_interval=self.run.output_interval)
-        _check_run(run, self.path, "--timestep", "--duration", "--timestep")
+                  output_interval=(self.run.output_interval if output_interval is None
+                                   else output_interval))
+        _check_run(run, self.path, "--timestep" if output_interval is None else
+                   "--output-interval", "--duration", "--timestep")
         return replace(self, run=run)
 
 

@@ -14,11 +14,11 @@ default-resources:
   mem_mb: 2000
   cpus_per_task: 1
 set-resources:
-  run_lammps:          # ~1 us per step: 1e6 steps of a shock scene take a few seconds
+  lammps_run:          # lmp (~2-4 us per step), then MDAnalysis reads up to ~10^4 dump frames
     runtime: 30
-    mem_mb: 2000
-  parse_lammps:        # MDAnalysis reads up to ~10^4 frames of the per-atom dump
-    runtime: 20
+    mem_mb: 4000
+  accuracy_scene:      # every method over the timestep sweep: a few minutes per scene
+    runtime: 30
     mem_mb: 4000
   report:
     runtime: 20

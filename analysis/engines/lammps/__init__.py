@@ -5,3 +5,6 @@ rendered input and the dump reader share."""
 
 WALL_FIX = "wall"                 # ID of the fix wall/gran in the rendered input
 WALL_COLUMN = f"f_{WALL_FIX}[4]"  # its per-atom contacts array, column 4: fz on the bead
+# First word of the log line with the wall force's running maximum over every step
+# (templates/effects/wall.lmp.j2): "<tag> <force N> at_step <step> step <step printed>".
+WALL_MAX_TAG = "wall_force_max_N"

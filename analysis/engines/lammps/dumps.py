@@ -8,6 +8,9 @@
 - The per-contact dump (compute pair/local force + property/local patom1 patom2, dump
   local) is read with pandas. Its rows are unordered; they are joined on the atom ids.
   Contact c joins atoms c+1 and c+2 (bodies c and c+1); a contact not listed carries 0.
+- The wall force's running maximum over every step, and its step, are in the log: the wall
+  block (templates/effects/wall.lmp.j2) tracks them inside the run and prints them at its
+  last step. Without a wall both are 0 (the force on a missing wall is 0 at every step).
 """
 
 import re
@@ -19,7 +22,7 @@ import pandas as pd
 from MDAnalysis.coordinates.LAMMPS import DumpReader
 
 from analysis import paths
-from analysis.engines.lammps import WALL_COLUMN
+from analysis.engines.lammps import WALL_COLUMN, WALL_MAX_TAG
 from analysis.engines.trajectory import Trajectory
 from analysis.errors import EngineError
 from analysis.model.chain import ChainModel
@@ -77,7 +80,10 @@ def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int) -> np.
     return out
 
 
-def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float) -> Trajectory:
+def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float,
+         wall_max: tuple[float, int]) -> Trajectory:
+    """The Trajectory of the dumps; wall_max = (largest wall force over every step (N), the
+    step it came at), from ``wall_force_max``."""
     run = model.scene.run
     steps, z, vz, wall = read_atoms(atoms_path, model.n_bodies, model.wall is not None)
     expected = np.arange(0, run.steps + 1, run.steps_per_output)
@@ -87,7 +93,9 @@ def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float) -> T
     forces = contact_matrix(read_contacts(contacts_path), steps, model.n_bodies)
     return Trajectory(engine="lammps", time_s=steps * run.timestep, position_m=z,
                       velocity_m_s=vz, contact_force_N=forces, wall_force_N=wall,
-                      timestep_s=run.timestep, steps=run.steps, wall_clock_s=wall_clock_s)
+                      timestep_s=run.timestep, steps=run.steps, wall_clock_s=wall_clock_s,
+                      wall_force_max_N=wall_max[0],
+                      wall_force_max_time_s=wall_max[1] * run.timestep)
 
 
 def loop_time(log_path: Path) -> float:
@@ -98,8 +106,25 @@ def loop_time(log_path: Path) -> float:
     return float(loop.group(1))
 
 
+_WALL_MAX = re.compile(rf"^{WALL_MAX_TAG} (\S+) at_step (\d+) step (\d+)$", re.MULTILINE)
+
+
+def wall_force_max(log_path: Path, steps: int) -> tuple[float, int]:
+    """(largest wall force over every step (N), its step) from the line the wall block
+    prints at the run's last step."""
+    found = _WALL_MAX.findall(Path(log_path).read_text())
+    if not found or int(found[-1][2]) != steps:
+        raise EngineError(f"{log_path}: no '{WALL_MAX_TAG}' line printed at the last step "
+                          f"({steps}): the wall force's running maximum is missing")
+    force, step, _ = found[-1]
+    return float(force), int(step)
+
+
 def parse(model: ChainModel, workdir: Path) -> Trajectory:
     """The Trajectory of a finished run in workdir; wall_clock_s is LAMMPS' own Loop time."""
     workdir = Path(workdir)
+    log = workdir / paths.LAMMPS_LOG
+    wall_max = (wall_force_max(log, model.scene.run.steps) if model.wall is not None
+                else (0.0, 0))
     return read(model, workdir / paths.ATOMS_DUMP, workdir / paths.CONTACTS_DUMP,
-                wall_clock_s=loop_time(workdir / paths.LAMMPS_LOG))
+                wall_clock_s=loop_time(log), wall_max=wall_max)

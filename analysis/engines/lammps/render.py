@@ -1,19 +1,32 @@
 """ChainModel -> LAMMPS input and data files (templates/chain.lmp.j2, chain.data.j2).
 
 Templates are rendered by analysis.templating with StrictUndefined, so a context key the
-template needs and this module does not give is an error. One atom type per body, with an
-explicit pair_coeff per contact, E = 2k / (4/3 sqrt(R*)) and nu = 0 (hertz.modulus_for), so
-every contact gets exactly the model's stiffness k.
+template needs and this module does not give is an error.
+
+Atom types are contact laws, not bodies: LAMMPS keeps per-type-pair tables, which with one
+type per body grow as N^2 (4.5 GB at 10 000 beads). A body's type is its role, material and
+radius (the striker always has its own type: its tip radius is not what LAMMPS derives from
+the radii); masses and radii stay per atom (density and diameter in the data file). Each
+type pair that touches gets one pair_coeff with E = 2k / (4/3 sqrt(R*)) and nu = 0
+(hertz.modulus_for), so every contact gets exactly the model's stiffness k. Should two
+contacts of one type pair need different moduli, ``atom_types`` gives one of the bodies a
+new type of the same law, so the rule holds for any model, not only the paper's chains.
 """
 
 import math
 from pathlib import Path
 
 from analysis import paths, templating
-from analysis.engines.lammps import WALL_FIX
+from analysis.engines.lammps import WALL_FIX, WALL_MAX_TAG
 from analysis.files import write_text
 from analysis.model import hertz
 from analysis.model.chain import ChainModel
+
+# Neighbour lists, in units of the largest body diameter. Binned lists cost O(N) (nsq costs
+# O(N^2)). A bin of one neighbour cutoff (LAMMPS' default is half of it) gives a 100 000-bead
+# column (476 m long, 2 diameters wide) 2 x 2 x 9e4 bins instead of 4 x 4 x 1.8e5.
+SKIN = 0.1     # neighbour skin, in diameters
+BIN = 1.0 + SKIN  # bin size, in diameters: the neighbour cutoff (contact distance + skin)
 
 
 def atom_id(body: int) -> int:
@@ -21,39 +34,115 @@ def atom_id(body: int) -> int:
     return body + 1
 
 
+def _law(model: ChainModel, body: int) -> tuple:
+    """What fixes a body's contacts in LAMMPS: its role, material and radius."""
+    return ("striker" if body == 0 else "bead", model.material[body], float(model.radius[body]))
+
+
+def contact_moduli(model: ChainModel) -> list[tuple[float, float]]:
+    """(E with nu = 0 (Pa), R* LAMMPS takes from the radii (m)) of every contact, such that
+    LAMMPS' 4/3 (E/2) sqrt(R*) is the model's k."""
+    r = model.radius
+    out = []
+    for c, k in enumerate(model.contact_stiffness):
+        r_lammps = hertz.reduced_radius(r[c], r[c + 1])
+        out.append((float(hertz.modulus_for(k, r_lammps)), r_lammps))
+    return out
+
+
+def atom_types(model: ChainModel) -> tuple[list[int], list[tuple], dict[tuple[int, int], float]]:
+    """(type of each body, law of each type, modulus of each type pair that touches).
+
+    Bodies are typed top to bottom by their law (``_law``). Body b joins the first type of
+    its law whose pair with body b-1's type is free or already has contact b-1's modulus;
+    if none, its law gets a new type. Each contact's type pair then has its own modulus:
+    only contact b-1 registers the pair (type[b-1], type[b]), and later contacts are checked
+    against it when they are typed. Types are numbered from 1, in order of first use."""
+    moduli = [m for m, _ in contact_moduli(model)]
+    types, laws, pairs = [], [], {}
+    for b in range(model.n_bodies):
+        law = _law(model, b)
+        chosen = None
+        for t, other in enumerate(laws, start=1):
+            if other != law:
+                continue
+            if b == 0 or pairs.get(_pair(types[-1], t), moduli[b - 1]) == moduli[b - 1]:
+                chosen = t
+                break
+        if chosen is None:
+            laws.append(law)
+            chosen = len(laws)
+        if b > 0:
+            pairs[_pair(types[-1], chosen)] = moduli[b - 1]
+        types.append(chosen)
+    return types, laws, pairs
+
+
+def _pair(i: int, j: int) -> tuple[int, int]:
+    return (i, j) if i <= j else (j, i)
+
+
+def _type_label(law: tuple, copy: int) -> str:
+    """'striker (al2o3)', 'steel316 beads', 'steel316 beads #2' (a type split off its law)."""
+    role, material, _ = law
+    name = f"striker ({material})" if role == "striker" else f"{material} beads"
+    return name + (f" #{copy}" if copy > 1 else "")
+
+
 def _effect_context(effect) -> dict:
     """What an effect's block (templates/effects/) needs: its fields and its LAMMPS context."""
     return {"template": effect.template, **effect.__dict__, **effect.lammps_context(atom_id)}
 
 
-def context(model: ChainModel) -> dict:
-    """Everything chain.lmp.j2 and chain.data.j2 need, from the model alone."""
-    scene, r = model.scene, model.radius
+def _types_context(model: ChainModel):
+    """The types (id, label, radius, bodies) and the touching type pairs (i, j, modulus, stiffness,
+    reduced_radius, contacts, label) of the model."""
+    body_type, laws, pair_modulus = atom_types(model)
+    seen: dict[tuple, int] = {}
+    types = []
+    for t, law in enumerate(laws, start=1):
+        seen[law] = seen.get(law, 0) + 1
+        types.append({"id": t, "label": _type_label(law, seen[law]), "radius": law[2],
+                      "bodies": body_type.count(t)})
+    per_contact = contact_moduli(model)
+    pairs = []
+    for (i, j), modulus in sorted(pair_modulus.items()):
+        contacts = [c for c in range(model.n_bodies - 1)
+                    if _pair(body_type[c], body_type[c + 1]) == (i, j)]
+        c = contacts[0]  # the law fixes R*_LAMMPS, hence k, for every contact of the pair
+        pairs.append({"i": i, "j": j, "modulus": modulus, "reduced_radius": per_contact[c][1],
+                      "stiffness": float(model.contact_stiffness[c]), "contacts": len(contacts),
+                      "label": f"{types[i - 1]['label']} - {types[j - 1]['label']}"})
+    return body_type, types, pairs
+
+
+def context(model: ChainModel, dumps: bool = True) -> dict:
+    """Everything chain.lmp.j2 and chain.data.j2 need, from the model alone. dumps=False
+    leaves the per-atom and per-contact dumps out (for timing LAMMPS without its output:
+    such a run cannot be parsed into a Trajectory)."""
+    scene = model.scene
+    body_type, types, pairs = _types_context(model)
     names = ["striker"] + [f"bead {b}" for b in range(1, model.n_bodies)]
-    contacts = []
-    for c, k in enumerate(model.contact_stiffness):
-        r_lammps = hertz.reduced_radius(r[c], r[c + 1])  # what LAMMPS takes from the radii
-        contacts.append({"i": atom_id(c), "j": atom_id(c + 1), "stiffness": k,
-                         "reduced_radius": r_lammps, "modulus": hertz.modulus_for(k, r_lammps),
-                         "label": f"{names[c]} ({model.material[c]}) - {names[c + 1]} "
-                                  f"({model.material[c + 1]})"})
     run = scene.run
-    diameter = 2.0 * r
-    bodies = [{"id": atom_id(i), "type": atom_id(i), "diameter": diameter[i],
+    diameter = 2.0 * model.radius
+    bodies = [{"id": atom_id(i), "type": body_type[i], "diameter": diameter[i],
                "density": model.mass[i] / (math.pi * diameter[i] ** 3 / 6.0),
                "z": model.position[i], "vz": model.velocity[i], "label": names[i]}
               for i in range(model.n_bodies)]
-    width = 2.0 * r.max()
+    width = float(diameter.max())
     return {
         "template": "chain.lmp.j2", "scene_name": scene.name, "scene_path": scene.path,
         "description": " ".join(scene.description.split()) or "(no description)",
         "data_file": paths.LAMMPS_DATA,
-        "default_modulus": max(c["modulus"] for c in contacts),
-        "contacts": contacts, "skin": 0.1 * width,
+        "types": types, "type_pairs": pairs,
+        "default_modulus": max(p["modulus"] for p in pairs),
+        "skin": SKIN * width, "bin_size": BIN * width,
         "timestep": run.timestep, "steps": run.steps, "dump_every": run.steps_per_output,
         "time_scale": model.shortest_time_scale(),
         "effects": [_effect_context(e) for e in model.effects],
         "wall_fix": WALL_FIX if model.wall is not None else "",
+        "wall_max_tag": WALL_MAX_TAG,
+        "dumps": dumps,
         "atoms_dump": paths.ATOMS_DUMP, "contacts_dump": paths.CONTACTS_DUMP,
         "box": {"xlo": -width, "xhi": width, "ylo": -width, "yhi": width,
                 "zlo": min(0.0, model.position.min()) - width,
@@ -62,10 +151,10 @@ def context(model: ChainModel) -> dict:
     }
 
 
-def render(model: ChainModel, workdir: Path) -> Path:
+def render(model: ChainModel, workdir: Path, dumps: bool = True) -> Path:
     """Write the input and data files for the model into workdir; return the input's path."""
     workdir = Path(workdir)
-    ctx = context(model)
+    ctx = context(model, dumps)
     write_text(workdir / paths.LAMMPS_DATA, templating.render("chain.data.j2", ctx))
     write_text(workdir / paths.LAMMPS_INPUT, templating.render("chain.lmp.j2", ctx))
     return workdir / paths.LAMMPS_INPUT

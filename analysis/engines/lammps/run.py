@@ -1,8 +1,9 @@
 """Running lmp on a rendered work folder.
 
 LAMMPS runs as the ``lmp`` executable of the pip wheel (lammps[mpi]) in the same environment
-as Python, which sets up its own MPICH library path. Its log stays beside the outputs; a
-failure surfaces LAMMPS' own ERROR line.
+as Python, which sets up its own MPICH library path; on several MPI ranks through the
+``mpiexec`` of the wheel's MPICH (beside python). Its log stays beside the outputs; a failure
+surfaces LAMMPS' own ERROR line.
 """
 
 import os
@@ -16,14 +17,33 @@ from analysis import paths
 from analysis.errors import EngineError
 
 
-def executable() -> str:
-    """The lmp of this environment's lammps wheel (beside python), else lmp on PATH."""
-    beside = Path(sys.executable).parent / "lmp"
-    found = str(beside) if beside.exists() else shutil.which("lmp")
+def _program(name: str, fix: str) -> str:
+    """name beside the Python interpreter (this environment's wheels), else on PATH."""
+    beside = Path(sys.executable).parent / name
+    found = str(beside) if beside.exists() else shutil.which(name)
     if not found:
-        raise EngineError("LAMMPS executable 'lmp' not found beside the Python interpreter or "
-                          "on PATH; fix: run 'make test' to build .venv/ with lammps[mpi]")
+        raise EngineError(f"'{name}' not found beside the Python interpreter or on PATH; "
+                          f"fix: {fix}")
     return found
+
+
+def executable() -> str:
+    """The lmp of this environment's lammps wheel, else lmp on PATH."""
+    return _program("lmp", "run 'make test' to build .venv/ with lammps[mpi]")
+
+
+def mpiexec() -> str:
+    """The mpiexec of this environment's MPICH, else mpiexec on PATH."""
+    return _program("mpiexec", "run 'make test' to build .venv/ with lammps[mpi], or use ranks=1")
+
+
+def command(ranks: int = 1) -> list[str]:
+    """The command line that runs the work folder's input on ranks MPI ranks."""
+    if ranks < 1:
+        raise EngineError(f"LAMMPS cannot run on {ranks} MPI ranks; fix: give ranks >= 1")
+    lmp = [executable(), "-in", paths.LAMMPS_INPUT, "-log", paths.LAMMPS_LOG, "-screen", "none",
+           "-nocite"]
+    return lmp if ranks == 1 else [mpiexec(), "-n", str(ranks), *lmp]
 
 
 def _lammps_error(log_text: str, stderr: str) -> str:
@@ -45,11 +65,11 @@ def _end(proc: subprocess.Popen) -> None:
             continue
 
 
-def run(workdir: Path) -> None:
-    """Run lmp on the work folder's input; a failure raises EngineError with LAMMPS' ERROR line."""
+def run(workdir: Path, ranks: int = 1) -> None:
+    """Run lmp on the work folder's input on ranks MPI ranks; a failure raises EngineError
+    with LAMMPS' ERROR line."""
     workdir = Path(workdir)
-    cmd = [executable(), "-in", paths.LAMMPS_INPUT, "-log", paths.LAMMPS_LOG, "-screen", "none",
-           "-nocite"]
+    cmd = command(ranks)
     # Its own process group, ended with the driver: a killed or interrupted simulate must
     # not leave lmp (and the MPI processes it starts) running and writing dumps.
     proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.PIPE,

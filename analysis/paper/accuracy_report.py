@@ -1,0 +1,112 @@
+"""The accuracy section of the report: the converged answers and how they are known to be
+converged, the observed orders, where each method breaks down, the cheapest way to each
+target, and what the output interval does; from the study's files (results/accuracy/)."""
+
+import json
+import math
+from pathlib import Path
+
+import pandas as pd
+
+from analysis import paths
+from analysis.measure import accuracy
+from analysis.measure.auto_timestep import error_model
+from analysis.paper.accuracy_figures import FIGURES, METHOD_STYLE, QUANTITIES
+
+
+def _method(engine: str, integrator: str) -> str:
+    return METHOD_STYLE[(engine, integrator)]["label"]
+
+
+def _setting(row) -> str:
+    if row["integrator"] == "adaptive":
+        return f"rtol {row['tolerance']:g}"
+    return f"dt {row['timestep_s']:g} s"
+
+
+def _orders(table: pd.DataFrame) -> list[dict]:
+    sweep = table[(table["sweep"] == "timestep") & (table["status"] == "ok")]
+    rows = []
+    for (engine, integrator), group in sweep.groupby(["engine", "integrator"], sort=False):
+        cells = {}
+        for column, _ in QUANTITIES:
+            found = []
+            for _, g in group.groupby("scene", sort=False):
+                p = accuracy.observed_order(g["timestep_s"], g[column])
+                found.append(f"{p:.2f}" if math.isfinite(p) else "n/a")
+            cells[column] = " / ".join(found)
+        rows.append({"method": _method(engine, integrator), **cells})
+    return rows
+
+
+def _breakdown(table: pd.DataFrame) -> list[dict]:
+    sweep = table[table["sweep"] == "timestep"]
+    rows = []
+    for (scene, engine, integrator), g in sweep.groupby(["scene", "engine", "integrator"],
+                                                       sort=False):
+        ok, bad = g[g["status"] == "ok"], g[g["status"] != "ok"]
+        rows.append({"scene": scene, "method": _method(engine, integrator),
+                     "largest": f"{ok['timestep_s'].max():g}" if len(ok) else "none",
+                     "error_there": (f"{ok['wall_peak_rel_error'].iloc[-1]:.2g}" if len(ok)
+                                     else ""),
+                     "broken": f"{bad['timestep_s'].min():g}" if len(bad) else "not reached"})
+    return rows
+
+
+def _cheapest(table: pd.DataFrame, targets) -> list[dict]:
+    rows = []
+    for scene in dict.fromkeys(table["scene"]):
+        for target in targets:
+            for column, what in (("wall_peak_rel_error", "wall peak"),
+                                 ("signals_rel_l2", "signals")):
+                best = accuracy.cheapest(table, scene, target, column)
+                cells = [f"{_method(r['engine'], r['integrator'])}, {_setting(r)}: "
+                         f"{r['wall_clock_s'] * 1e3:.3g} ms" for r in best]
+                rows.append({"scene": scene, "target": f"{target:g}", "what": what,
+                             "cheapest": cells[0] if cells else "none reaches it",
+                             "others": "; ".join(cells[1:])})
+    return rows
+
+
+def _output_interval(table: pd.DataFrame) -> list[dict]:
+    rows = []
+    for scene, g in table[table["sweep"] == "output_interval"].groupby("scene", sort=False):
+        rows.append({"scene": scene, "step": f"{g['wall_peak_rel_error'].iloc[0]:.2g}",
+                     "sampled": ", ".join(f"{iv * 1e6:g} us: {e:.2g}" for iv, e in
+                                          zip(g["output_interval_s"],
+                                              g["sampled_wall_peak_rel_error"], strict=True))})
+    return rows
+
+
+def _recommended(table: pd.DataFrame, fits: dict, targets) -> list[dict]:
+    rows = []
+    for scene, g in table.groupby("scene", sort=False):
+        t_c = g["time_scale_s"].iloc[0]
+        cells = {f"{t:g}": f"{accuracy.timestep_for(fits['verlet'], t, t_c):.2g} s"
+                 for t in targets}
+        rows.append({"scene": scene, "time_scale": f"{t_c:.3g}", "chaotic": bool(
+            g["chaotic"].iloc[0]), "timesteps": cells})
+    return rows
+
+
+def context(root, out: Path, targets=(1e-3, 1e-4, 1e-6)) -> dict | None:
+    """The section's template context; None when the study has not run."""
+    table_path = paths.accuracy_file(root, "accuracy.csv")
+    if not table_path.exists():
+        return None
+    table = pd.read_csv(table_path)
+    converged = json.loads(paths.accuracy_file(root, "converged.json").read_text())
+    fresh = json.loads(paths.accuracy_file(root, "error_model.json").read_text())
+    kept = error_model()
+    return {
+        "converged": list(converged.values()),
+        "orders": _orders(table), "breakdown": _breakdown(table),
+        "cheapest": _cheapest(table, targets[::2]), "output_interval": _output_interval(table),
+        "recommended": _recommended(table, fresh, targets), "targets": [f"{t:g}" for t in targets],
+        "fits": [{"integrator": name, "fresh": fit, "kept": kept.get(name)}
+                 for name, fit in fresh.items()],
+        "figures": [{"title": title, "path": str(paths.accuracy_file(root, f"{name}.png")
+                                                 .relative_to(Path(out).parent))}
+                    for name, title in FIGURES.items()],
+        "range": accuracy.ORDER_RANGE,
+    }

@@ -1,0 +1,165 @@
+"""Benchmark: cost and scale of both engines, measured (analysis.engines.scaling).
+
+Prints, in one run:
+1. the 33-body paper chain (double container, magnet; its own 2 ms run): reference and
+   LAMMPS time per step and their ratio, with and without output (LAMMPS' dumps every 50
+   steps; the reference's samples), and the dumps' share of LAMMPS' loop;
+2. cost against chain length, N = 32 ... 100 000 beads of the uniform steel chain, in the
+   reference and in LAMMPS on 1 and 2 MPI ranks, without output: time per step and per
+   body-step, set-up time, peak memory;
+3. what dumping costs per output interval in LAMMPS: loop time and bytes per dump frame,
+   and the time to read a frame back into a Trajectory.
+Step counts shrink as N grows (each run's loop is about a second); the whole benchmark
+takes one to two minutes. Timings on a shared 2-core machine are noisy (another job may
+hold a core): each figure is the smallest of --repeats runs.
+
+Run: .venv/bin/python benchmarks/scale.py [--out scale.csv] [--repeats 3] [--sizes 32 1000]
+"""
+
+import argparse
+import csv
+import sys
+import tempfile
+from dataclasses import replace
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from analysis import paths  # noqa: E402
+from analysis.engines import scaling  # noqa: E402
+from analysis.files import atomic_write  # noqa: E402
+from analysis.setup import scenes  # noqa: E402
+
+SIZES = (32, 100, 1000, 10_000, 100_000)
+PAPER_SCENE = "double_container_precompressed_solitary"
+MEMORY_LIMIT = 2 * 2**30  # a 100 000-bead chain must run in LAMMPS within this
+
+
+def lammps_steps(n_beads: int) -> int:
+    """About 1e7 body-steps (~1 s of LAMMPS' loop), at least 100 and at most 1e5 steps."""
+    return max(100, min(100_000, round(1e7 / n_beads / 100) * 100))
+
+
+def reference_steps(n_beads: int) -> int:
+    """About 1e8 body-steps (~0.4 s of the reference's loop), between 1000 and 1e6 steps."""
+    return max(1000, min(1_000_000, round(1e8 / n_beads / 1000) * 1000))
+
+
+def best(measure, repeats: int):
+    """The run with the shortest loop among repeats (noise only ever adds time)."""
+    return min((measure() for _ in range(repeats)), key=lambda c: c.loop_s)
+
+
+def lammps(scene, repeats: int, **kw):
+    def once():
+        with tempfile.TemporaryDirectory() as workdir:
+            return scaling.measure_lammps(scene, workdir, **kw)
+    return best(once, repeats)
+
+
+def paper_chain(repeats: int, rows: list) -> None:
+    scene = scenes.load(paths.scene_file(PAPER_SCENE))
+    every = scene.run.steps_per_output
+    bare = scenes.Run(duration=scene.run.duration, timestep=scene.run.timestep,
+                      output_interval=scene.run.duration)
+    quiet = replace(scene, run=bare)  # samples at the first and the last step only
+    ref = best(lambda: scaling.measure_reference(scene), repeats)
+    ref_bare = best(lambda: scaling.measure_reference(quiet), repeats)
+    lmp = lammps(scene, repeats)
+    lmp_bare = lammps(scene, repeats, dumps=False)
+    for section, cost in (("paper", ref), ("paper", ref_bare), ("paper", lmp),
+                          ("paper", lmp_bare)):
+        rows.append({"section": section, **cost.row()})
+    print(f"1. Paper chain ({PAPER_SCENE}, {ref.n_bodies} bodies, {ref.steps} steps)")
+    print(f"   {'':34s}{'reference':>12s}{'LAMMPS':>12s}{'ratio':>8s}")
+    for label, r, m in ((f"output every {every} steps", ref, lmp),
+                        ("no output (first/last only)", ref_bare, lmp_bare)):
+        print(f"   {label:34s}{r.s_per_step * 1e9:9.1f} ns{m.s_per_step * 1e6:9.2f} us"
+              f"{m.s_per_step / r.s_per_step:7.0f}x")
+    share = (lmp.loop_s - lmp_bare.loop_s) / lmp.loop_s
+    print(f"   LAMMPS dumps: {lmp.output_s / lmp.loop_s:.0%} of the loop by its own 'Output' "
+          f"time, {share:.0%} by the difference of the two loops; LAMMPS set-up "
+          f"{lmp.setup_s:.2f} s (+ {lmp.render_s:.2f} s rendering), reference "
+          f"{ref.setup_s * 1e3:.1f} ms")
+    print(f"   LAMMPS loop with dumps: Pair {lmp.pair_s / lmp.loop_s:.0%}, Modify (fixes) "
+          f"{lmp.modify_s / lmp.loop_s:.0%}, Output {lmp.output_s / lmp.loop_s:.0%}")
+
+
+def against_size(sizes, repeats: int, rows: list) -> dict:
+    print("\n2. Cost against chain length (uniform steel chain, no output; peak = resident "
+          "memory)")
+    print(f"   {'N':>7s} | {'reference':^33s} | {'LAMMPS, 1 rank':^40s} | "
+          f"{'LAMMPS, 2 ranks':^26s}")
+    print(f"   {'beads':>7s} | {'ns/step':>9s}{'ns/body':>8s}{'set-up':>8s}{'peak':>8s} | "
+          f"{'us/step':>9s}{'ns/body':>8s}{'set-up':>8s}{'peak':>8s}{'own':>7s} | "
+          f"{'us/step':>9s}{'speed-up':>9s}{'peak':>8s}")
+    bare = {}
+    for n in sizes:
+        ref = best(lambda n=n: scaling.measure_reference(
+            scaling.uniform_chain(n, reference_steps(n))), repeats)
+        scene = scaling.uniform_chain(n, lammps_steps(n))
+        one = lammps(scene, repeats, dumps=False)
+        two = lammps(scene, repeats, dumps=False, ranks=2)
+        bare[n] = one
+        for cost in (ref, one, two):
+            rows.append({"section": "size", **cost.row()})
+        mib = 2.0**20
+        print(f"   {n:7d} | {ref.s_per_step * 1e9:9.1f}{ref.s_per_step / ref.n_bodies * 1e9:8.2f}"
+              f"{ref.setup_s:7.2f}s{ref.peak_rss / mib:7.0f}M | "
+              f"{one.s_per_step * 1e6:9.2f}{one.s_per_step / one.n_bodies * 1e9:8.1f}"
+              f"{one.setup_s + one.render_s:7.2f}s{one.peak_rss / mib:7.0f}M"
+              f"{one.lammps_bytes / mib:6.0f}M | {two.s_per_step * 1e6:9.2f}"
+              f"{one.s_per_step / two.s_per_step:8.2f}x{two.peak_rss / mib:7.0f}M")
+    print("   (reference: loop in a fresh process, set-up = build + allocate, peak includes "
+          "~160 MiB of interpreter and numba; LAMMPS: set-up = render + start + read + "
+          "neighbour lists + finish, own = its 'Per MPI rank memory allocation')")
+    if max(sizes) >= 100_000:
+        big = bare[max(sizes)]
+        print(f"   {max(sizes)} beads in LAMMPS: peak {big.peak_rss / 2**30:.2f} GiB "
+              f"({'under' if big.peak_rss < MEMORY_LIMIT else 'OVER'} the 2 GiB limit)")
+    return bare
+
+
+def dump_cost(sizes, repeats: int, bare: dict, rows: list) -> None:
+    print("\n3. What a dump costs per output interval (LAMMPS, 1 rank, 10 frames in the loop)")
+    print(f"   {'N':>7s} {'every':>7s} {'write/frame':>12s} {'per body':>9s} {'of loop':>8s} "
+          f"{'bytes/frame':>12s} {'per body':>9s} {'read/frame':>11s} {'per body':>9s}")
+    for n in sizes:
+        steps = bare[n].steps
+        every = steps // 10
+        cost = lammps(scaling.uniform_chain(n, steps, output_every=every), repeats, parse=True)
+        rows.append({"section": "dumps", **cost.row()})
+        frames = cost.outputs   # step 0 (written in the set-up) included
+        write = cost.output_s / (frames - 1)  # LAMMPS' own Output time, frames in the loop
+        size, read = cost.dump_bytes / frames, cost.parse_s / frames
+        print(f"   {n:7d} {every:7d} {write * 1e3:10.3f}ms {write / cost.n_bodies * 1e6:7.2f}us "
+              f"{cost.output_s / cost.loop_s:7.0%} {size:12.3g} {size / cost.n_bodies:8.0f}B "
+              f"{read * 1e3:9.2f}ms {read / cost.n_bodies * 1e6:7.2f}us")
+    print("   (write: LAMMPS' own 'Output' time per frame (both dumps, the per-contact compute "
+          "included); of loop: at this interval; read: dumps.parse, MDAnalysis and pandas)")
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, help="write every measurement as CSV here")
+    parser.add_argument("--repeats", type=int, default=1,
+                        help="runs per figure, the fastest kept (default 1; 3 on the paper chain)")
+    parser.add_argument("--sizes", type=int, nargs="+", default=list(SIZES),
+                        help=f"chain lengths in beads (default {' '.join(map(str, SIZES))})")
+    args = parser.parse_args(argv)
+    rows: list[dict] = []
+    paper_chain(max(3, args.repeats), rows)
+    bare = against_size(args.sizes, args.repeats, rows)
+    dump_cost(args.sizes, args.repeats, bare, rows)
+    if args.out:
+        def write(path):
+            with open(path, "w", newline="") as fh:
+                writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+                writer.writeheader()
+                writer.writerows(rows)
+        atomic_write(args.out, write)  # a complete file or none (it is a pipeline output)
+        print(f"\nwrote {len(rows)} measurements to {args.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,81 @@
+"""The accuracy study's measurements on inputs with known answers: the timestep ladder,
+observed orders of exact power laws, Richardson extrapolation, the error model and the
+choice of a timestep from it, and which runs count as reaching a target."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis.measure import accuracy, auto_timestep
+from analysis.model import chain, limits
+from analysis.setup import scenes
+from tests.helpers import scene_data, write_scene
+
+
+def test_ladder_is_1_2_5_from_smallest_to_largest():
+    assert accuracy.ladder(1e-9, 2e-5) == [1e-9, 2e-9, 5e-9, 1e-8, 2e-8, 5e-8, 1e-7, 2e-7, 5e-7,
+                                           1e-6, 2e-6, 5e-6, 1e-5, 2e-5]
+    assert accuracy.ladder(2e-9, 4e-9) == [2e-9]
+
+
+@pytest.mark.parametrize("order", [1.0, 2.0, 4.0])
+def test_observed_order_of_an_exact_power_law(order):
+    dt = np.array(accuracy.ladder(1e-9, 1e-6))
+    err = 3.0 * (dt / 1e-6) ** order * 1e-3
+    # exact power law: the slope is recovered to round-off (1e-9 absolute on the exponent)
+    assert accuracy.observed_order(dt, err) == pytest.approx(order, abs=1e-9)
+
+
+def test_observed_order_ignores_round_off_floor_and_broken_points():
+    dt = np.array(accuracy.ladder(1e-9, 1e-5))
+    err = np.maximum((dt / 1e-6) ** 2 * 1e-4, 1e-13)  # floor below ORDER_RANGE
+    err[-1] = math.nan                                 # a broken-down run
+    assert accuracy.observed_order(dt, err) == pytest.approx(2.0, abs=1e-9)
+    assert math.isnan(accuracy.observed_order(dt[:2], err[:2]))  # too few points to fit
+
+
+def test_richardson_removes_the_leading_error_term():
+    exact, c = 2.5, 0.7
+    value = lambda h: exact + c * h**2  # noqa: E731  a second-order method's answer
+    assert accuracy.richardson(value(1e-3), value(5e-4)) == pytest.approx(exact, rel=1e-14)
+
+
+def _sweep(constant: float, order: float, time_scale: float, scene="s") -> pd.DataFrame:
+    dt = np.array(accuracy.ladder(1e-9, 1e-6))
+    err = constant * (dt / time_scale) ** order
+    return pd.DataFrame({"scene": scene, "engine": "reference", "integrator": "verlet",
+                         "timestep_s": dt, "time_scale_s": time_scale,
+                         "wall_peak_rel_error": err, "status": "ok", "sweep": "timestep",
+                         "chaotic": False})
+
+
+def test_error_model_fit_and_timestep_choice_invert_each_other():
+    chaotic = _sweep(1e3, 2.0, 1e-5, "c").assign(chaotic=True)  # left out of the fit
+    rows = pd.concat([_sweep(0.5, 2.0, 1e-5, "a"), _sweep(2.0, 2.0, 2e-5, "b"), chaotic])
+    fit = accuracy.fit_error_model(rows)["verlet"]
+    assert fit["order"] == pytest.approx(2.0, abs=1e-9)
+    assert fit["constant"] == pytest.approx(2.0, rel=1e-9)  # the larger of the two: safe side
+    dt = accuracy.timestep_for(fit, 1e-6, 1e-5)
+    assert accuracy.predicted_error(fit, dt, 1e-5) == pytest.approx(1e-6, rel=1e-12)
+
+
+def test_recommended_timestep_divides_the_output_interval_and_meets_the_model(tmp_path):
+    model = chain.build(scenes.load(write_scene(tmp_path, scene_data())))
+    fits = {"verlet": {"order": 2.0, "constant": 1.0}}
+    dt, predicted = auto_timestep.recommended_timestep(model, 1e-4, "verlet", fits)
+    ratio = model.scene.run.output_interval / dt
+    assert abs(ratio - round(ratio)) < 1e-9  # a whole number of steps per sample
+    assert predicted <= 1e-4 and dt <= limits.accurate_timestep(model)
+    # the next whole fraction of the interval up would miss the tolerance or the guard
+    longer = model.scene.run.output_interval / (round(ratio) - 1)
+    assert (accuracy.predicted_error(fits["verlet"], longer, model.shortest_time_scale()) > 1e-4
+            or longer > limits.accurate_timestep(model))
+
+
+def test_a_run_past_a_miss_does_not_count_as_reaching_the_target():
+    rows = pd.DataFrame({"sweep": "timestep", "timestep_s": [1e-9, 2e-9, 5e-9, 1e-8],
+                         "wall_peak_rel_error": [1e-8, 2e-6, 1e-7, 5e-5],  # 5e-9 by luck
+                         "status": "ok", "wall_clock_s": [4.0, 2.0, 1.0, 0.5]})
+    assert list(accuracy.reliable_runs(rows, 1e-6)["timestep_s"]) == [1e-9]
