@@ -30,8 +30,9 @@ def test_observed_order_of_an_exact_power_law(order):
 
 def test_observed_order_ignores_round_off_floor_and_broken_points():
     dt = np.array(accuracy.ladder(1e-9, 1e-5))
-    err = np.maximum((dt / 1e-6) ** 2 * 1e-4, 1e-13)  # floor below ORDER_RANGE
-    err[-1] = math.nan                                 # a broken-down run
+    err = (dt / 1e-6) ** 2 * 1e-4
+    err[:3] = [5e-8, 3e-8, 2e-8]  # round-off: the error grows again as the step shrinks
+    err[-1] = math.nan            # a broken-down run
     assert accuracy.observed_order(dt, err) == pytest.approx(2.0, abs=1e-9)
     assert math.isnan(accuracy.observed_order(dt[:2], err[:2]))  # too few points to fit
 

@@ -39,13 +39,16 @@ def test_hard_case_is_stable_and_both_engines_agree(scene, tmp_path, capsys):
         beyond_hertz = summary["largest_overlap_ratio"] > limits.HERTZ_OVERLAP_LIMIT
         assert beyond_hertz == any("small-strain range" in w for w in summary["warnings"])
     horizon = summaries["reference"]["predictability_horizon_s"]
-    early = tables["reference"]["time_s"] <= horizon
+    # Up to half the horizon: the twin's one-time 1e-12 change of the striker's speed, grown
+    # exponentially to 1e-3 of a peak at the horizon, is there still ~sqrt(1e-12 * 1e-3)
+    # ~ 3e-8. Round-off between the codes, injected at every step, grows as fast and can
+    # reach 1e-3 a little before the twin (the 20 ms precompressed case: at 4.4 ms against the
+    # horizon's 4.7 ms), but at half the horizon it is ~1e-7: 1e-5 of the largest force leaves
+    # margin and still fails any modelling difference (>= 1e-3 from the start).
+    early = tables["reference"]["time_s"] <= 0.5 * horizon
     columns = [c for c in tables["reference"].columns if c.endswith("_N")]
     ref = tables["reference"].loc[early, columns].to_numpy()
     lmp = tables["lammps"].loc[early, columns].to_numpy()
-    # Up to the horizon, where a 1e-12 change of the striker's speed has grown to 1e-3 of a
-    # peak, round-off differences (1e-16) between the codes grow to ~1e-7: 1e-5 of the
-    # largest force leaves margin and still fails any modelling difference (>= 1e-3).
     assert np.abs(lmp - ref).max() <= 1e-5 * np.abs(ref).max()
 
 
@@ -55,7 +58,7 @@ def _sweep_scene(tmp_path):
         name="sweep", chain=[{"material": "steel316", "count": 8}, {"material": "ptfe", "count": 5},
                              {"material": "steel316", "count": 6}, {"material": "ptfe", "count": 5},
                              {"material": "steel316", "count": 8}],
-        striker={"material": "al2o3", "mass": 0.47e-3, "drop_height": 0.003994},
+        striker={"material": "al2o3", "mass": 0.47e-3, "drop_height": 0.00399},
         wall={"material": "steel316"}, gravity=9.81, sensors={"top": 4, "bottom": 29},
         run={"duration": 1.0e-3, "timestep": 1.0e-8, "output_interval": 1.0e-5})
     return write_scene(tmp_path, data)

@@ -52,8 +52,7 @@ def _net_force(model, position):
     f, fc = np.empty(n), np.empty(n - 1)
     wall, body = model.wall, model.body_force()
     reference._forces(position, model.radius[:-1] + model.radius[1:], model.contact_stiffness,
-                      wall is not None, wall.stiffness if wall else 0.0, model.radius[-1],
-                      body is not None, body if body is not None else np.zeros(n), f, fc)
+                      wall.stiffness if wall else None, model.radius[-1], body, f, fc)
     return f
 
 

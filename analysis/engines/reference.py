@@ -28,23 +28,31 @@ def hertz_force(k, delta):
     return k * d * np.sqrt(d)
 
 
-@njit(cache=True)
-def _forces(z, contact_length, k, has_wall, k_wall, bottom_radius, has_body_force, body_force,
-            f, contact_force):
+@njit(cache=True, inline="always")
+def _forces(z, contact_length, k, k_wall, bottom_radius, body_force, f, contact_force):
     """Fill contact_force (per contact) and f (net force on each body); return the wall force.
 
-    contact_length[c] = radius[c] + radius[c+1]: delta_c = contact_length[c] - (z[c] - z[c+1])."""
+    contact_length[c] = radius[c] + radius[c+1]: delta_c = contact_length[c] - (z[c] - z[c+1]).
+    k_wall is None without a wall and body_force None without body forces: numba compiles
+    one version per combination with the absent terms left out (a runtime flag would cost
+    a third of the step). The body force is added in the same pass as the contact forces
+    (the same arithmetic as adding it after)."""
     n = z.size
     for c in range(n - 1):
         contact_force[c] = hertz_force(k[c], contact_length[c] - (z[c] - z[c + 1]))
-    wall = hertz_force(k_wall, bottom_radius - z[n - 1]) if has_wall else 0.0
-    f[0] = contact_force[0]
-    for i in range(1, n - 1):
-        f[i] = contact_force[i] - contact_force[i - 1]
-    f[n - 1] = wall - contact_force[n - 2]
-    if has_body_force:
-        for i in range(n):
-            f[i] += body_force[i]
+    wall = 0.0
+    if k_wall is not None:
+        wall = hertz_force(k_wall, bottom_radius - z[n - 1])
+    if body_force is not None:
+        f[0] = contact_force[0] + body_force[0]
+        for i in range(1, n - 1):
+            f[i] = contact_force[i] - contact_force[i - 1] + body_force[i]
+        f[n - 1] = wall - contact_force[n - 2] + body_force[n - 1]
+    else:
+        f[0] = contact_force[0]
+        for i in range(1, n - 1):
+            f[i] = contact_force[i] - contact_force[i - 1]
+        f[n - 1] = wall - contact_force[n - 2]
     return wall
 
 
@@ -57,23 +65,26 @@ SUBSTEPS = {"verlet": (1.0,),
 
 
 @njit(cache=True)
-def _integrate(z, v, f, fc, mass, radius, k, has_wall, k_wall, has_body_force, body_force,
-               dt, weights, first, stop, steps_per_sample, peak, out_z, out_v, out_fc, out_fw):
+def _integrate(z, v, f, fc, mass, radius, k, k_wall, body_force, dt, weights, first, stop,
+               steps_per_sample, peak, out_z, out_v, out_fc, out_fw):
     """Advance (z, v) in place, with f and fc the forces of the current state, recording
     samples first..stop-1 (steps_per_sample steps apart); sample 0 is the initial state.
 
-    Each step is one velocity-Verlet substep of w dt per weight. peak = [largest wall force,
-    the step it came at] over every step so far, updated in place (held in locals within the
-    loop: writing the array every step would cost a quarter of the step)."""
+    Each step is one velocity-Verlet substep of w dt per weight. Between two substeps the
+    closing half kick of one and the opening half kick of the next are applied in one pass
+    with the next drift, as two additions (v += h f; v += h' f), so the arithmetic is that
+    of separate substeps (and of LAMMPS' fix nve) to the last bit. peak = [largest wall
+    force, the step it came at] over every step so far, updated in place (held in locals
+    within the loop: writing the array every step would cost a quarter of the step)."""
     n = z.size
     contact_length = radius[:-1] + radius[1:]
     bottom = radius[n - 1]
-    kick = np.empty((weights.size, n))  # half kick of each substep: w dt / (2 m)
-    for j in range(weights.size):
+    nw = weights.size
+    kick = np.empty((nw, n))  # half kick of each substep: w dt / (2 m)
+    for j in range(nw):
         kick[j] = 0.5 * weights[j] * dt / mass
     drift = weights * dt
-    wall = _forces(z, contact_length, k, has_wall, k_wall, bottom, has_body_force, body_force,
-                   f, fc)
+    wall = _forces(z, contact_length, k, k_wall, bottom, body_force, f, fc)
     if first == 0:
         out_z[0], out_v[0], out_fc[0], out_fw[0] = z, v, fc, wall
         peak[0], peak[1] = wall, 0.0
@@ -81,16 +92,24 @@ def _integrate(z, v, f, fc, mass, radius, k, has_wall, k_wall, has_body_force, b
     largest, at = peak[0], peak[1]
     step = (first - 1) * steps_per_sample
     for s in range(first, stop):
-        for _ in range(steps_per_sample):
-            for j in range(weights.size):
-                d = drift[j]
-                for i in range(n):
-                    v[i] += kick[j, i] * f[i]
-                    z[i] += d * v[i]
-                wall = _forces(z, contact_length, k, has_wall, k_wall, bottom, has_body_force,
-                               body_force, f, fc)
-                for i in range(n):
-                    v[i] += kick[j, i] * f[i]
+        h, d = kick[0], drift[0]
+        for i in range(n):  # the sample's first opening half kick and drift
+            v[i] += h[i] * f[i]
+            z[i] += d * v[i]
+        for within in range(steps_per_sample):
+            for j in range(nw):
+                wall = _forces(z, contact_length, k, k_wall, bottom, body_force, f, fc)
+                h = kick[j]
+                if within == steps_per_sample - 1 and j == nw - 1:
+                    for i in range(n):  # the sample's last closing half kick
+                        v[i] += h[i] * f[i]
+                else:
+                    following = j + 1 if j + 1 < nw else 0
+                    h_next, d = kick[following], drift[following]
+                    for i in range(n):
+                        v[i] += h[i] * f[i]
+                        v[i] += h_next[i] * f[i]
+                        z[i] += d * v[i]
             step += 1
             if wall > largest:
                 largest, at = wall, step
@@ -99,13 +118,20 @@ def _integrate(z, v, f, fc, mass, radius, k, has_wall, k_wall, has_body_force, b
 
 
 @cache
-def _load_kernel() -> None:
+def _load_kernel(has_wall: bool, has_body_force: bool) -> None:
     """Call the kernel once on a 2-body problem of the same types, so numba loads (or
-    compiles) it before the timed run: wall_clock_s then measures the integration alone."""
+    compiles) that version before the timed run: wall_clock_s then measures the integration
+    alone."""
     two, one = np.ones(2), np.ones(1)
-    _integrate(two.copy(), two.copy(), np.zeros(2), np.zeros(1), two, two, one, False, 0.0, False,
-               two, 1e-9, np.ones(1), 0, 1, 1, np.zeros(2), np.empty((1, 2)), np.empty((1, 2)),
-               np.empty((1, 1)), np.empty(1))
+    _integrate(two.copy(), two.copy(), np.zeros(2), np.zeros(1), two, two, one,
+               1.0 if has_wall else None, two if has_body_force else None, 1e-9, np.ones(1),
+               0, 1, 1, np.zeros(2), np.empty((1, 2)), np.empty((1, 2)), np.empty((1, 1)),
+               np.empty(1))
+
+
+def load_kernel(model: ChainModel) -> None:
+    """Load (or compile) the kernel's version for this model's effects."""
+    _load_kernel(model.wall is not None, model.body_force() is not None)
 
 
 CHUNK_STEPS = 2_000_000  # steps between returns to Python (~0.15 s): Ctrl-C, checks, progress
@@ -127,9 +153,8 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
     wall = model.wall
     body_force = model.body_force()
     z, v, f, fc = model.position.copy(), model.velocity.copy(), np.zeros(n), np.zeros(n - 1)
-    fixed = (model.mass, model.radius, model.contact_stiffness, wall is not None,
-             wall.stiffness if wall else 0.0, body_force is not None,
-             body_force if body_force is not None else np.zeros(n), run.timestep)
+    fixed = (model.mass, model.radius, model.contact_stiffness,
+             wall.stiffness if wall else None, body_force, run.timestep)
     weights = np.array(SUBSTEPS[integrator])
     peak = np.zeros(2)
     steps = np.arange(n_samples) * run.steps_per_output
@@ -144,7 +169,7 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
                           wall_force_max_time_s=float(peak[1] * run.timestep),
                           integrator=integrator)
 
-    _load_kernel()
+    load_kernel(model)
     elapsed, first = 0.0, 0
     while first < n_samples:
         stop = min(n_samples, first + per_chunk)

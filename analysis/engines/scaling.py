@@ -102,7 +102,8 @@ def _reference_worker() -> None:
     from analysis.engines import reference
     from analysis.model import chain
     scene, integrator = pickle.load(sys.stdin.buffer)
-    reference._load_kernel()  # numba's cache, loaded once per process: not the run's set-up
+    # numba's cache, loaded once per process (for the scene's effects): not the run's set-up
+    reference.load_kernel(chain.build(scene))
     base = psutil.Process().memory_info().rss
     start = time.perf_counter()
     model = chain.build(scene)

@@ -96,13 +96,16 @@ def broken(errors: dict) -> bool:
 
 
 def observed_order(timesteps, errors) -> float:
-    """Least-squares slope of log error against log timestep over ORDER_RANGE, and above ten
-    times the smallest error of the sweep (its floor: round-off, or the converged answer's
-    own error); NaN if fewer than three points remain."""
+    """Least-squares slope of log error against log timestep over ORDER_RANGE, from the
+    timestep of the smallest error up: below it the error no longer falls with the timestep
+    (round-off of the positions, which grows with the number of steps, or the converged
+    answer's own error). NaN if fewer than three points remain."""
     dt, err = np.asarray(timesteps, float), np.asarray(errors, float)
     finite = np.isfinite(err) & (err > 0)
-    floor = 10.0 * err[finite].min() if finite.any() else 0.0
-    keep = finite & (err > max(ORDER_RANGE[0], floor)) & (err < ORDER_RANGE[1])
+    if not finite.any():
+        return math.nan
+    from_floor = dt >= dt[finite][np.argmin(err[finite])]
+    keep = finite & from_floor & (err > ORDER_RANGE[0]) & (err < ORDER_RANGE[1])
     if keep.sum() < 3:
         return math.nan
     return float(np.polyfit(np.log(dt[keep]), np.log(err[keep]), 1)[0])

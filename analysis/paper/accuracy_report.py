@@ -39,6 +39,17 @@ def _orders(table: pd.DataFrame) -> list[dict]:
     return rows
 
 
+def _order_range(table: pd.DataFrame, integrator: str, columns) -> str:
+    """The observed orders of one integrator on these quantities, over the predictable
+    scenes, as 'lo to hi'."""
+    sweep = table[(table["sweep"] == "timestep") & (table["status"] == "ok")
+                  & (table["integrator"] == integrator) & ~table["chaotic"].astype(bool)]
+    found = [accuracy.observed_order(g["timestep_s"], g[c])
+             for _, g in sweep.groupby(["scene", "engine"]) for c in columns]
+    found = [p for p in found if math.isfinite(p)]
+    return f"{min(found):.1f} to {max(found):.1f}" if found else "not measurable"
+
+
 def _breakdown(table: pd.DataFrame) -> list[dict]:
     sweep = table[table["sweep"] == "timestep"]
     rows = []
@@ -101,6 +112,9 @@ def context(root, out: Path, targets=(1e-3, 1e-4, 1e-6)) -> dict | None:
     return {
         "converged": list(converged.values()),
         "orders": _orders(table), "breakdown": _breakdown(table),
+        "triple_jump_orders": _order_range(table, "yoshida4",
+                                           ["signals_rel_l2", "energy_rel_error"]),
+        "verlet_orders": _order_range(table, "verlet", [c for c, _ in QUANTITIES]),
         "cheapest": _cheapest(table, targets[::2]), "output_interval": _output_interval(table),
         "recommended": _recommended(table, fresh, targets), "targets": [f"{t:g}" for t in targets],
         "fits": [{"integrator": name, "fresh": fit, "kept": kept.get(name)}

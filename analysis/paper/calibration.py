@@ -14,8 +14,7 @@ def wall_peak_at(scene: Scene, drop_height: float) -> float:
     striker = replace(scene.striker, drop_height=drop_height,
                       velocity=impact_speed(drop_height, scene.gravity))
     model = chain.build(replace(scene, striker=striker))
-    traj = reference.simulate(model)
-    return observables.wall_peak(observables.signals(model, traj))[0]
+    return observables.step_wall_peak(reference.simulate(model))[0]
 
 
 def calibrate_drop_height(scene: Scene, target_peak: float, rel_tol: float = 1e-4):

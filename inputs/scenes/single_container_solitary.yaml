@@ -10,8 +10,9 @@ chain:                    # top to bottom
 # The paper does not give the drop height of the 0.47 g striker. It was calibrated once so
 # that the uniform steel chain's largest wall force rise is the paper's numerical 20 N:
 #   python -m analysis calibrate inputs/scenes/uniform_steel_solitary.yaml --target-wall-peak 20
-# (prints drop_height: 0.00399412). Every scene, shock ones included, uses this height.
-striker: {material: al2o3, mass: 0.47e-3, drop_height: 0.003994}   # flat-ended rod
+# (prints drop_height: 0.00398991; the rise over every step, not over the output samples).
+# Every scene, shock ones included, uses this height.
+striker: {material: al2o3, mass: 0.47e-3, drop_height: 0.00399}   # flat-ended rod
 wall: {material: steel316}
 gravity: 9.81
 # Sensors: bead 4 in the top steel, where the solitary wave has formed (it spans ~5 beads);

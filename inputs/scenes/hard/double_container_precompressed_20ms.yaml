@@ -8,7 +8,7 @@ chain:
   - {material: steel316, count: 6, mass: 0.45e-3}
   - {material: ptfe, count: 5, mass: 0.123e-3}
   - {material: steel316, count: 8, mass: 0.45e-3}
-striker: {material: al2o3, mass: 0.47e-3, drop_height: 0.003994}
+striker: {material: al2o3, mass: 0.47e-3, drop_height: 0.00399}
 wall: {material: steel316}
 gravity: 9.81
 added_force: {beads: [1], force: 2.38}
