@@ -111,18 +111,14 @@ rule reference_run:
         scene=SCENE,
         code=step_files("reference_run"),
     output:
-        **{
-            f"{name}_{run}": path(R, "{scene}", run)
-            for name, path in (
-                ("trajectory", paths.trajectory),
-                ("signals", paths.signals),
-                ("summary", paths.summary),
-            )
-            for run in ("reference", "perturbed")
-        },
+        trajectory=paths.trajectory(R, "{scene}", "reference"),
+        signals=paths.signals(R, "{scene}", "reference"),
+        summary=paths.summary(R, "{scene}", "reference"),
+        twin_signals=paths.signals(R, "{scene}", "perturbed"),  # signals only: see steps
+        twin_summary=paths.summary(R, "{scene}", "perturbed"),
     params:
-        out=subpath(output.trajectory_reference, parent=True),
-        twin=subpath(output.trajectory_perturbed, parent=True),
+        out=subpath(output.trajectory, parent=True),
+        twin=subpath(output.twin_signals, parent=True),
     log:
         paths.log(R, "reference", "{scene}"),
     conda:
@@ -163,8 +159,9 @@ rule scene_outputs:
         runs=[
             path(R, "{scene}", run)
             for run in paths.RUNS
-            for path in (paths.trajectory, paths.signals, paths.summary)
+            for path in (paths.signals, paths.summary)
         ],
+        trajectories=[paths.trajectory(R, "{scene}", e) for e in ENGINES],
         code=step_files("scene_outputs"),
     output:
         comparison=paths.comparison(R, "{scene}"),

@@ -33,7 +33,7 @@ def _timestep(text: str) -> float | str:
 def _simulate(args):
     print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
                                     integrator=args.integrator, tolerance=args.tolerance,
-                                    **_run(args))))
+                                    signals_only=args.signals_only, **_run(args))))
 
 
 def _reference_run(args):
@@ -139,6 +139,9 @@ def parser() -> argparse.ArgumentParser:
     sim.add_argument("--out", required=True, help="output folder")
     sim.add_argument("--tolerance", type=float, default=steps.TOLERANCE,
                      help="with --timestep auto: the wall peak's relative error to meet")
+    sim.add_argument("--signals-only", action="store_true",
+                     help="reference: keep the signals and summary, not the trajectory (memory "
+                          "follows the output, not the chain's length)")
     sim.add_argument("--max-hours", type=float, default=steps.MAX_HOURS,
                      help="refuse a run estimated to take longer (h)")
 

@@ -3,7 +3,7 @@
 Inputs live in the repository (``REPO``); outputs under a results root (``results/`` in
 the pipeline), laid out as
 
-    <root>/<scene>/<run>/trajectory.npz, signals.csv, summary.json
+    <root>/<scene>/<run>/trajectory.npz, signals.csv, summary.json  (perturbed: no trajectory)
     <root>/<scene>/lammps/run/in.lammps, chain.data, log.lammps, atoms.dump, contacts.dump
     <root>/<scene>/comparison.json
     <root>/<scene>/figures/<name>.png|.pdf

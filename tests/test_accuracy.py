@@ -3,6 +3,7 @@ observed orders of exact power laws, Richardson extrapolation, the error model a
 choice of a timestep from it, and which runs count as reaching a target."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -80,3 +81,25 @@ def test_a_run_past_a_miss_does_not_count_as_reaching_the_target():
                          "wall_peak_rel_error": [1e-8, 2e-6, 1e-7, 5e-5],  # 5e-9 by luck
                          "status": "ok", "wall_clock_s": [4.0, 2.0, 1.0, 0.5]})
     assert list(accuracy.reliable_runs(rows, 1e-6)["timestep_s"]) == [1e-9]
+
+
+def test_signals_only_gives_the_same_signals_with_memory_that_follows_the_output(
+        tmp_path, monkeypatch):
+    """--signals-only reduces each chunk to its signals as it goes: the table and summary are
+    those of the full run, exactly, and the memory estimate no longer grows with N x samples."""
+    from analysis.engines import cost, reference
+    from analysis.pipeline import steps
+    monkeypatch.setattr(reference, "CHUNK_VALUES", 4 * 3 * 25)  # 4 bodies: 25-sample chunks
+    path = write_scene(tmp_path, scene_data(wall={"material": "steel316"}, gravity=9.81))
+    full = steps.simulate(path, "reference", tmp_path / "full")
+    lean = steps.simulate(path, "reference", tmp_path / "lean", signals_only=True)
+    assert {k: v for k, v in full.items() if k not in ("wall_clock_s", "trajectory_kept")} == \
+        {k: v for k, v in lean.items() if k not in ("wall_clock_s", "trajectory_kept")}
+    assert (tmp_path / "full/signals.csv").read_text() == (tmp_path / "lean/signals.csv").read_text()
+    assert not (tmp_path / "lean/trajectory.npz").exists()
+    long = scenes.load(path)  # 100 000 beads, 2 ms sampled every 0.5 us: 4001 samples
+    long = replace(long, chain=(replace(long.chain[0], count=100_000),),
+                   run=replace(long.run, duration=2e-3, output_interval=5e-7))
+    kept = cost.memory_bytes(long, "reference")
+    reduced = cost.memory_bytes(long, "reference", keep_trajectory=False)
+    assert kept > 30e9 and reduced < 0.5e9  # 4001 x 3e5 values held ~4 times; a 64 MB chunk

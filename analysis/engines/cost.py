@@ -23,6 +23,8 @@ fit, not to time them.
 
 from analysis.setup.scenes import Scene
 
+CHUNK_VALUES = 2**23  # analysis.engines.reference.CHUNK_VALUES (cost is imported without numba)
+
 REFERENCE_NS_PER_BODY_STEP = 3.0
 REFERENCE_BYTES_PER_BODY = 1000.0
 LAMMPS_NS_PER_STEP = 1000.0
@@ -51,10 +53,16 @@ def seconds(scene: Scene, engine: str) -> float:
             + samples(scene) * n * LAMMPS_NS_PER_BODY_FRAME * 1e-9)
 
 
-def memory_bytes(scene: Scene, engine: str) -> float:
-    """Estimated memory (bytes), from the scene alone (before its model is built)."""
+def memory_bytes(scene: Scene, engine: str, keep_trajectory: bool = True) -> float:
+    """Estimated memory (bytes), from the scene alone (before its model is built). Without
+    the trajectory kept (the reference reduced to signals as it goes) the samples of every
+    body are held one chunk at a time (reference.CHUNK_VALUES) and the signals table per
+    sample: memory follows the output."""
     n = scene.bead_count + 1
     values = samples(scene) * (3 * n + 1)  # z, v, contact forces, wall
+    if engine == "reference" and not keep_trajectory:
+        columns = 4 + len(scene.sensors) + 2 * len(scene.chain)  # time, wall, sensors, energies
+        values = min(values, CHUNK_VALUES) + samples(scene) * columns
     held = values * BYTES_PER_VALUE + n * REFERENCE_BYTES_PER_BODY
     if engine == "reference":
         return held

@@ -17,6 +17,7 @@ from functools import cache
 import numpy as np
 from numba import njit
 
+from analysis.engines import cost
 from analysis.engines.trajectory import Trajectory
 from analysis.model.chain import ChainModel
 
@@ -66,9 +67,10 @@ SUBSTEPS = {"verlet": (1.0,),
 
 @njit(cache=True)
 def _integrate(z, v, f, fc, mass, radius, k, k_wall, body_force, dt, weights, first, stop,
-               steps_per_sample, peak, out_z, out_v, out_fc, out_fw):
+               steps_per_sample, peak, offset, out_z, out_v, out_fc, out_fw):
     """Advance (z, v) in place, with f and fc the forces of the current state, recording
-    samples first..stop-1 (steps_per_sample steps apart); sample 0 is the initial state.
+    samples first..stop-1 (steps_per_sample steps apart) in rows sample - offset of the
+    output arrays; sample 0 is the initial state.
 
     Each step is one velocity-Verlet substep of w dt per weight. Between two substeps the
     closing half kick of one and the opening half kick of the next are applied in one pass
@@ -113,7 +115,8 @@ def _integrate(z, v, f, fc, mass, radius, k, k_wall, body_force, dt, weights, fi
             step += 1
             if wall > largest:
                 largest, at = wall, step
-        out_z[s], out_v[s], out_fc[s], out_fw[s] = z, v, fc, wall
+        row = s - offset
+        out_z[row], out_v[row], out_fc[row], out_fw[row] = z, v, fc, wall
     peak[0], peak[1] = largest, at
 
 
@@ -125,7 +128,7 @@ def _load_kernel(has_wall: bool, has_body_force: bool) -> None:
     two, one = np.ones(2), np.ones(1)
     _integrate(two.copy(), two.copy(), np.zeros(2), np.zeros(1), two, two, one,
                1.0 if has_wall else None, two if has_body_force else None, 1e-9, np.ones(1),
-               0, 1, 1, np.zeros(2), np.empty((1, 2)), np.empty((1, 2)), np.empty((1, 1)),
+               0, 1, 1, np.zeros(2), 0, np.empty((1, 2)), np.empty((1, 2)), np.empty((1, 1)),
                np.empty(1))
 
 
@@ -135,21 +138,32 @@ def load_kernel(model: ChainModel) -> None:
 
 
 CHUNK_STEPS = 2_000_000  # steps between returns to Python (~0.15 s): Ctrl-C, checks, progress
+# Without the trajectory kept, a chunk holds at most this many sampled values (z, v and
+# contact forces of every body): 64 MB, whatever the chain's length.
+CHUNK_VALUES = cost.CHUNK_VALUES
 
 
 def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | None = None,
-             integrator: str = "verlet") -> Trajectory:
+             integrator: str = "verlet", keep_trajectory: bool = True) -> Trajectory:
     """Integrate the model over its scene's run with one of SUBSTEPS' integrators; samples
     every output interval.
 
     The loop returns to Python every CHUNK_STEPS steps (so Ctrl-C stops it within a fraction
-    of a second) and calls on_chunk(trajectory so far, index of its first new sample): a
-    check that raises stops the run there."""
+    of a second) and calls on_chunk(trajectory, index of its first new sample): a check that
+    raises stops the run there. With keep_trajectory the trajectory is every sample so far,
+    and so is the one returned. Without it, memory follows the output, not the chain's
+    length times the samples: chunks of at most CHUNK_VALUES sampled values, and the
+    trajectory given to on_chunk (and returned, for the last chunk) holds the initial state
+    then that chunk's samples; on_chunk is where they are used (e.g. reduced to signals)."""
     run = model.scene.run
     n_samples = run.steps // run.steps_per_output + 1
     n = model.n_bodies
-    out_z, out_v = np.empty((n_samples, n)), np.empty((n_samples, n))
-    out_fc, out_fw = np.empty((n_samples, n - 1)), np.empty(n_samples)
+    per_chunk = max(1, CHUNK_STEPS // run.steps_per_output)
+    if not keep_trajectory:
+        per_chunk = max(1, min(per_chunk, CHUNK_VALUES // (3 * n)))
+    rows = n_samples if keep_trajectory else per_chunk + 1
+    out_z, out_v = np.empty((rows, n)), np.empty((rows, n))
+    out_fc, out_fw = np.empty((rows, n - 1)), np.empty(rows)
     wall = model.wall
     body_force = model.body_force()
     z, v, f, fc = model.position.copy(), model.velocity.copy(), np.zeros(n), np.zeros(n - 1)
@@ -158,26 +172,32 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
     weights = np.array(SUBSTEPS[integrator])
     peak = np.zeros(2)
     steps = np.arange(n_samples) * run.steps_per_output
-    per_chunk = max(1, CHUNK_STEPS // run.steps_per_output)
 
-    def so_far(stop, elapsed):
-        return Trajectory(engine="reference", time_s=steps[:stop] * run.timestep,
-                          position_m=out_z[:stop], velocity_m_s=out_v[:stop],
-                          contact_force_N=out_fc[:stop], wall_force_N=out_fw[:stop],
-                          timestep_s=run.timestep, steps=int(steps[stop - 1]),
+    def held(samples, used, elapsed):
+        """The Trajectory of these samples (global indices), in the first `used` rows."""
+        return Trajectory(engine="reference", time_s=steps[samples] * run.timestep,
+                          position_m=out_z[:used], velocity_m_s=out_v[:used],
+                          contact_force_N=out_fc[:used], wall_force_N=out_fw[:used],
+                          timestep_s=run.timestep, steps=int(steps[samples][-1]),
                           wall_clock_s=elapsed, wall_force_max_N=float(peak[0]),
                           wall_force_max_time_s=float(peak[1] * run.timestep),
                           integrator=integrator)
 
     load_kernel(model)
-    elapsed, first = 0.0, 0
+    elapsed, first, traj = 0.0, 0, None
     while first < n_samples:
         stop = min(n_samples, first + per_chunk)
+        # kept: sample s in row s; not kept: row 0 the initial state, the chunk's samples after
+        offset = 0 if keep_trajectory or first == 0 else first - 1
         start = time.perf_counter()
         _integrate(z, v, f, fc, *fixed, weights, first, stop, run.steps_per_output, peak,
-                   out_z, out_v, out_fc, out_fw)
+                   offset, out_z, out_v, out_fc, out_fw)
         elapsed += time.perf_counter() - start
+        if keep_trajectory or first == 0:
+            traj, new = held(np.arange(stop), stop - offset, elapsed), first
+        else:
+            traj, new = held(np.r_[0, first:stop], stop - offset, elapsed), 1
         if on_chunk is not None:
-            on_chunk(so_far(stop, elapsed), first)
+            on_chunk(traj, new)
         first = stop
-    return so_far(n_samples, elapsed)
+    return traj

@@ -90,8 +90,9 @@ def largest_overlap(model: ChainModel, traj: Trajectory) -> tuple[float, str]:
     return float(ratio[i, c]), _contact_name(model, int(c))
 
 
-def overlap_warnings(model: ChainModel, traj: Trajectory) -> list[str]:
-    ratio, where = largest_overlap(model, traj)
+def overlap_warnings(largest: tuple[float, str]) -> list[str]:
+    """The warning for the largest overlap of a run (largest_overlap's answer), if any."""
+    ratio, where = largest
     if ratio > limits.HERTZ_OVERLAP_LIMIT:
         return [f"{where}: overlap reaches {ratio:.1%} of the radius, beyond Hertz theory's "
                 f"small-strain range ({limits.HERTZ_OVERLAP_LIMIT:.0%}): forces there are "

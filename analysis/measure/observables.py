@@ -118,4 +118,4 @@ def summary(model: ChainModel, traj: Trajectory, table: pd.DataFrame) -> dict:
             "output_interval_s": model.scene.run.output_interval, "steps": traj.steps,
             "wall_clock_s": traj.wall_clock_s, "striker_energy_J": model.striker_energy(),
             "striker_velocity_m_s": float(-model.velocity[0]),
-            "samples": int(traj.time_s.size)}
+            "samples": len(table)}

@@ -35,7 +35,8 @@ def load_scene(scene_path, timestep: float | None = None, duration: float | None
 MAX_HOURS = 1.0  # a run estimated to take longer is refused unless --max-hours allows it
 
 
-def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key="run.timestep"):
+def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key="run.timestep",
+                  keep_trajectory: bool = True):
     """The scene's model, once the timestep guard and the cost estimate accept it.
 
     Refused (InputError, before anything is written): a run estimated to need more memory
@@ -46,11 +47,12 @@ def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key
     from analysis.engines import cost
     from analysis.errors import InputError
     from analysis.model import chain, limits
-    need, free = cost.memory_bytes(scene, engine), psutil.virtual_memory().available
+    need = cost.memory_bytes(scene, engine, keep_trajectory)
+    free = psutil.virtual_memory().available
     if need > free:
         raise InputError(scene.path, "run", f"the run needs about {need / 2**30:.3g} GiB, "
                          f"{free / 2**30:.1f} GiB are free", "shorten run.duration, lengthen "
-                         "run.output_interval or use fewer beads")
+                         "run.output_interval, use fewer beads or --signals-only")
     hours = cost.seconds(scene, engine) / 3600.0
     if hours > max_hours:
         raise InputError(scene.path, "run", f"the run would take about {hours:.3g} h "
@@ -69,9 +71,11 @@ def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key
     return model
 
 
-def run_reference(model, check: bool = True, integrator: str = "verlet"):
+def run_reference(model, check: bool = True, integrator: str = "verlet", collect=None):
     """The reference trajectory, checked as it goes by analysis.measure.health (RunError),
-    with a progress line on a terminal."""
+    with a progress line on a terminal. With collect, the trajectory is not kept: each chunk
+    (the initial state, then its new samples from the row given) goes to collect(traj, row)
+    and the last one is returned (analysis.engines.reference.simulate)."""
     from analysis.measure import health
     if integrator == "adaptive":
         from analysis.engines import adaptive
@@ -86,15 +90,34 @@ def run_reference(model, check: bool = True, integrator: str = "verlet"):
     def on_chunk(traj, first):
         if check:
             health.check(model, traj, first)
+        if collect is not None:
+            collect(traj, first)
         if show:
             done = traj.time_s[-1]
             print(f"\rreference: {done / end:6.1%}  t = {done:.4g} s of {end:.4g} s", end="",
                   file=sys.stderr, flush=True)
 
-    traj = reference.simulate(model, on_chunk=on_chunk, integrator=integrator)
+    traj = reference.simulate(model, on_chunk=on_chunk, integrator=integrator,
+                              keep_trajectory=collect is None)
     if show:
         print(file=sys.stderr)
     return traj
+
+
+def reference_signals(model, check: bool = True, integrator: str = "verlet"):
+    """The reference run reduced to its signals table as it goes (memory follows the output,
+    not the chain's length), its last chunk's trajectory, and its largest overlap."""
+    import pandas as pd
+
+    from analysis.measure import health, observables
+    pieces, overlaps = [], []
+
+    def collect(traj, row):
+        pieces.append(observables.signals(model, traj).iloc[row:])
+        overlaps.append(health.largest_overlap(model, traj.rows(slice(row, None))))
+
+    traj = run_reference(model, check, integrator, collect)
+    return traj, pd.concat(pieces, ignore_index=True), max(overlaps)
 
 
 def run_lammps_engine(model, workdir, check: bool = True):
@@ -132,11 +155,13 @@ def run_engine(model, engine: str, workdir=None, check: bool = True, integrator=
     raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
 
 
-def warnings_of(model, traj, horizon: float | None, peak_time: float) -> list[str]:
-    """What the summary says the user cannot take at face value."""
+def warnings_of(model, overlap: tuple[float, str], horizon: float | None,
+                peak_time: float) -> list[str]:
+    """What the summary says the user cannot take at face value (overlap: the run's largest,
+    health.largest_overlap)."""
     from analysis.measure import health
     from analysis.model import limits
-    found = limits.timestep_warnings(model) + health.overlap_warnings(model, traj)
+    found = limits.timestep_warnings(model) + health.overlap_warnings(overlap)
     if horizon is not None and peak_time > horizon:
         found.append(f"the wall peak at {peak_time * 1e3:.4g} ms comes after the predictability "
                      f"horizon ({horizon * 1e3:.4g} ms): the scene is chaotic there, and a tiny "
@@ -148,14 +173,13 @@ def warnings_of(model, traj, horizon: float | None, peak_time: float) -> list[st
 def predictability_horizon(model, reference_table) -> float:
     """The horizon (s) of the model from its reference run's signals and a twin with the
     striker's speed scaled by 1 + PERTURBATION (analysis.measure.compare)."""
-    from analysis.engines import reference
-    from analysis.measure import compare, observables
+    from analysis.measure import compare
     from analysis.model import chain
     from analysis.setup import scenes
     twin_model = chain.build(scenes.with_striker_speed_scaled(model.scene,
                                                               1.0 + compare.PERTURBATION))
-    twin = reference.simulate(twin_model)
-    return compare.predictability_horizon(reference_table, observables.signals(twin_model, twin))
+    return compare.predictability_horizon(reference_table,
+                                          reference_signals(twin_model, check=False)[1])
 
 
 def save_trajectory(traj, path) -> None:
@@ -207,43 +231,52 @@ def auto_scene(scene, tolerance: float, integrator: str):
 
 def simulate(scene_path, engine: str, out, timestep=None, duration=None,
              max_hours: float = MAX_HOURS, integrator: str = "verlet",
-             tolerance: float = TOLERANCE) -> dict:
+             tolerance: float = TOLERANCE, signals_only: bool = False) -> dict:
     """Simulate the scene; write out/trajectory.npz, out/signals.csv and out/summary.json
     (and, for LAMMPS, its input, data, log and dumps in out/run/).
 
-    timestep AUTO picks the largest timestep the accuracy study's error model predicts to
+    signals_only (reference, fixed-step integrators): no trajectory.npz; the run is reduced
+    to its signals as it goes, so memory follows the output, not the chain's length times
+    the samples. timestep AUTO picks the largest timestep the accuracy study's error model predicts to
     give the wall peak within tolerance (relative). All files are written into a folder
     beside out that replaces it only when complete (files.staged_dir). The summary carries
     the predictability horizon (from a reference twin run with the striker's speed
     perturbed) and a list of warnings, each also printed to stderr."""
+    from analysis.errors import InputError
     from analysis.files import staged_dir
     from analysis.measure import health, observables
     auto = timestep == AUTO
     key = "--timestep" if timestep is not None else "run.timestep"
     scene = load_scene(scene_path, None if auto else timestep, duration)
     check_integrator(engine, integrator, scene.path)
+    if signals_only and (engine != "reference" or integrator == "adaptive"):
+        raise InputError(scene.path, "--signals-only", "only the reference's fixed-step "
+                         "integrators reduce a run to its signals as it goes",
+                         "use --engine reference with --integrator verlet or yoshida4")
     chosen = {}
     if auto:
         scene, chosen = auto_scene(scene, tolerance, integrator)
-    model = checked_model(scene, engine, max_hours, key)  # a refused run leaves nothing
-    out = output_folder(out)
+    model = checked_model(scene, engine, max_hours, key, keep_trajectory=not signals_only)
+    out = output_folder(out)  # a refused run leaves nothing
     with staged_dir(out) as tmp:
-        traj, table = _run_into(model, engine, tmp, integrator)
-        reference_table = table if engine == "reference" else observables.signals(
-            model, run_reference(model))
+        if signals_only:
+            traj, table, overlap = reference_signals(model, integrator=integrator)
+        else:
+            traj, table = _run_into(model, engine, tmp, integrator)
+            overlap = health.largest_overlap(model, traj)
+        reference_table = table if engine == "reference" else reference_signals(model)[1]
         horizon = predictability_horizon(model, reference_table)
-        found = warnings_of(model, traj, horizon, observables.step_wall_peak(traj)[1])
+        found = warnings_of(model, overlap, horizon, observables.step_wall_peak(traj)[1])
         if chosen and not chosen["verified"]:
             found.append(f"--timestep auto: the wall peak's error at {model.scene.run.timestep:g} "
                          f"s is estimated at {chosen['estimated_wall_peak_rel_error']:.2g}, over "
                          f"the tolerance {tolerance:g}, after halving checks (a chaotic scene "
                          "amplifies every error; see the predictability horizon)")
-        overlap, where = health.largest_overlap(model, traj)
         summary = write_signals(model, traj, tmp, {
             **chosen, "predictability_horizon_s": horizon,
             "energy_drift": health.energy_drift(model, table),
-            "largest_overlap_ratio": overlap, "largest_overlap_at": where, "warnings": found},
-            table)
+            "largest_overlap_ratio": overlap[0], "largest_overlap_at": overlap[1],
+            "trajectory_kept": not signals_only, "warnings": found}, table)
     for line in found:
         print(f"warning: {scene.path}: {line}", file=sys.stderr)
     return summary
@@ -274,20 +307,24 @@ def _write_run(model, folder, engine_run) -> dict:
 
 def reference_run(scene_path, out, twin_out=None) -> dict:
     """The pipeline's reference run of a scene into the run folder out, and, into twin_out,
-    its twin with the striker's speed scaled by 1 + PERTURBATION (the predictability check),
-    in the same process (the kernel is loaded once). Both are refused before either is
-    written if the guards refuse them."""
+    its twin with the striker's speed scaled by 1 + PERTURBATION (the predictability check:
+    only its signals and summary, reduced as it goes), in the same process (the kernel is
+    loaded once). Both are refused before either is written if the guards refuse them."""
+    from analysis.files import staged_dir
     from analysis.measure import compare
     from analysis.setup import scenes
     scene = load_scene(scene_path)
-    runs = [(scene, out)]
+    model = checked_model(scene, "reference")
+    twin = None
     if twin_out is not None:
-        runs.append((scenes.with_striker_speed_scaled(scene, 1.0 + compare.PERTURBATION),
-                     twin_out))
-    models = [(checked_model(s, "reference"), folder) for s, folder in runs]
-    summaries = [_write_run(model, folder, lambda tmp, m=model: run_reference(m))
-                 for model, folder in models]
-    return summaries[0]
+        twin = checked_model(scenes.with_striker_speed_scaled(scene, 1.0 + compare.PERTURBATION),
+                             "reference", keep_trajectory=False)
+    summary = _write_run(model, out, lambda tmp: run_reference(model))
+    if twin is not None:
+        with staged_dir(output_folder(twin_out)) as tmp:
+            traj, table, _ = reference_signals(twin, check=False)
+            write_signals(twin, traj, tmp, {"trajectory_kept": False}, table)
+    return summary
 
 
 def lammps_run(scene_path, out) -> dict:
