@@ -94,6 +94,7 @@ ACCURACY_OUT = {
     "table": paths.accuracy_file(R, "accuracy.csv"),
     "converged": paths.accuracy_file(R, "converged.json"),
     "error_model": paths.accuracy_file(R, "error_model.json"),
+    "study": paths.accuracy_file(R, "study.json"),
 }
 ACCURACY_PNGS = [str(paths.accuracy_file(R, f"{n}.png")) for n in ACCURACY_FIGURE_NAMES]
 

@@ -137,8 +137,9 @@ def parser() -> argparse.ArgumentParser:
     sim.add_argument("--integrator", choices=INTEGRATORS, default="verlet",
                      help="time integrator (LAMMPS: verlet only)")
     sim.add_argument("--out", required=True, help="output folder")
-    sim.add_argument("--tolerance", type=float, default=steps.TOLERANCE,
-                     help="with --timestep auto: the wall peak's relative error to meet")
+    sim.add_argument("--tolerance", type=float,
+                     help="with --timestep auto: the wall peak's relative error to meet "
+                          f"(default {steps.TOLERANCE:g})")
     sim.add_argument("--signals-only", action="store_true",
                      help="reference: keep the signals and summary, not the trajectory (memory "
                           "follows the output, not the chain's length)")

@@ -11,7 +11,8 @@ the pipeline), laid out as
     <root>/report.md, <root>/claims.json
     <root>/logs/<scene>/<step>.log
     <root>/accuracy/scenes/<scene>.csv, <scene>.json   (the accuracy study, per scene)
-    <root>/accuracy/accuracy.csv, converged.json, error_model.json, <figure>.png|.pdf
+    <root>/accuracy/accuracy.csv, converged.json, error_model.json, study.json, cost_vs_n.csv,
+                    <figure>.png|.pdf
 
 A *run* is one engine's integration of a scene: ``reference``, ``lammps``, or
 ``perturbed`` (the reference with the striker's speed perturbed, analysis.measure.compare).

@@ -64,7 +64,8 @@ def test_error_model_fit_and_timestep_choice_invert_each_other():
 
 
 def test_recommended_timestep_divides_the_output_interval_and_meets_the_model(tmp_path):
-    model = chain.build(scenes.load(write_scene(tmp_path, scene_data())))
+    model = chain.build(scenes.load(write_scene(tmp_path, scene_data(wall={"material":
+                                                                           "steel316"}))))
     fits = {"verlet": {"order": 2.0, "constant": 1.0}}
     dt, predicted = auto_timestep.recommended_timestep(model, 1e-4, "verlet", fits)
     ratio = model.scene.run.output_interval / dt
@@ -103,3 +104,69 @@ def test_signals_only_gives_the_same_signals_with_memory_that_follows_the_output
     kept = cost.memory_bytes(long, "reference")
     reduced = cost.memory_bytes(long, "reference", keep_trajectory=False)
     assert kept > 30e9 and reduced < 0.5e9  # 4001 x 3e5 values held ~4 times; a 64 MB chunk
+
+
+def test_auto_timestep_refuses_a_scene_without_a_wall_in_one_line(tmp_path):
+    from analysis.errors import InputError
+    model = chain.build(scenes.load(write_scene(tmp_path, scene_data())))
+    with pytest.raises(InputError, match="no wall"):
+        auto_timestep.recommended_timestep(model, 1e-4, "verlet",
+                                           {"verlet": {"order": 2.0, "constant": 1.0}})
+
+
+def _wall_scene(tmp_path, **run):
+    data = scene_data(wall={"material": "steel316"}, gravity=9.81,
+                      run={"duration": 2e-4, "timestep": 1e-8, "output_interval": 1e-6, **run})
+    return chain.build(scenes.load(write_scene(tmp_path, data)))
+
+
+def test_a_run_has_no_error_against_itself(tmp_path):
+    from analysis.engines import reference
+    from analysis.measure import observables
+    model = _wall_scene(tmp_path)
+    traj = reference.simulate(model)
+    table = observables.signals(model, traj)
+    errors = accuracy.run_errors(model, traj, table, traj, table, grid=1e-6)
+    assert errors["wall_peak_rel_error"] == 0 and errors["wall_peak_time_error_s"] == 0
+    assert errors["signals_rel_l2"] == 0 and errors["sampled_wall_peak_N"] > 0
+    assert errors["energy_rel_error"] < 1e-6  # the run's own drift at 10 ns (about 1e-8 here)
+
+
+def test_errors_against_the_converged_answer_fall_at_second_order(tmp_path):
+    """Velocity Verlet at 20 and 10 ns against adaptive DOP853: the signals error falls 4x
+    (3 to 5: the contact onsets make the error constant vary a little with the step)."""
+    from analysis.engines import adaptive, reference
+    from analysis.measure import observables
+    model = _wall_scene(tmp_path)
+    exact = adaptive.simulate(model, rtol=1e-12)
+    exact_table = observables.signals(model, exact)
+    found = []
+    for dt in (2e-8, 1e-8):
+        m = chain.build(model.scene.with_run(timestep=dt))
+        traj = reference.simulate(m)
+        found.append(accuracy.run_errors(m, traj, observables.signals(m, traj), exact,
+                                         exact_table, grid=1e-6))
+    ratio = found[0]["signals_rel_l2"] / found[1]["signals_rel_l2"]
+    assert 3.0 < ratio < 5.0
+    assert found[0]["energy_rel_error"] / found[1]["energy_rel_error"] == pytest.approx(4, rel=0.25)
+
+
+@pytest.mark.parametrize("change,key", [
+    ({"timesteps": {"smallest": 1e-6, "largest": 1e-9}}, "timesteps"),
+    ({"grid": 3e-6}, "grid"),
+    ({"converged": {"tolerance": 1e-13, "richardson_timesteps": [1e-9, 2e-9]}},
+     "converged.richardson_timesteps"),
+    ({"output_intervals": {"timestep": 1e-8, "intervals": [1.5e-8]}}, "output_intervals"),
+])
+def test_a_study_the_schema_accepts_but_cannot_run_is_a_one_line_error(tmp_path, change, key):
+    import yaml
+
+    from analysis import paths
+    from analysis.errors import InputError
+    from analysis.pipeline import accuracy_study
+    config = {**yaml.safe_load(paths.ACCURACY_STUDY.read_text()), **change}
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(config))
+    with pytest.raises(InputError, match=key) as error:
+        accuracy_study.load_config(path)
+    assert str(path) in str(error.value) and "fix:" in str(error.value)

@@ -54,7 +54,7 @@ def test_auto_timestep_meets_the_tolerance_without_wasting_steps(tmp_path, name)
     summary = steps.simulate(path, "reference", tmp_path / "out", timestep=steps.AUTO,
                              tolerance=TOLERANCE)
     assert summary["verified"] and summary["tolerance"] == TOLERANCE
-    assert summary["predicted_wall_peak_rel_error"] <= TOLERANCE
+    assert summary["estimated_wall_peak_rel_error"] <= TOLERANCE
     assert json.loads((tmp_path / "out/summary.json").read_text())["timestep_s"] == \
         summary["timestep_s"]
     scene = scenes.load(path)

@@ -27,7 +27,7 @@ def test_simulate_writes_signals_and_summary(tmp_path):
     assert table["time_s"].iloc[-1] == pytest.approx(1e-4, rel=1e-12)
     summary = json.loads((out / "summary.json").read_text())
     assert SUMMARY_KEYS <= set(summary)
-    assert summary["scene"] == "single_container_solitary" and summary["steps"] == 8000  # dt 12.5 ns
+    assert summary["scene"] == "single_container_solitary" and summary["steps"] == 2000  # dt 50 ns
 
 
 def _write(tmp_path, data):
@@ -79,6 +79,6 @@ def test_lammps_engine_from_the_command_line(tmp_path):
     result = run_cli("simulate", scene, "--engine", "lammps", "--out", out, "--duration", "5e-5")
     assert result.returncode == 0, result.stderr
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["engine"] == "lammps" and summary["steps"] == 4000  # 5e-5 s at 12.5 ns
+    assert summary["engine"] == "lammps" and summary["steps"] == 1000  # 5e-5 s at 50 ns
     assert (out / "run/in.lammps").exists() and (out / "run/log.lammps").exists()
     assert len(pd.read_csv(out / "signals.csv")) == 101  # 5e-5 / 5e-7 + 1 samples

@@ -31,7 +31,7 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
                             str(out), "--duration", "1e-4"], cwd=REPO, capture_output=True)
     assert first.returncode == 0
     before = (out / "summary.json").read_text()
-    proc = start(out, "--duration", "2.0")  # 2e8 steps: ~15 s of integration
+    proc = start(out, "--duration", "2.0", "--timestep", "1e-8")  # 2e8 steps: ~12 s
     _wait_until_running(proc, 3.0)
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
@@ -40,7 +40,7 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
     assert time.perf_counter() - sent < 2.0
     assert proc.returncode == 130 and "interrupted" in proc.stderr.read()
     assert (out / "summary.json").read_text() == before  # the earlier complete set, unmixed
-    assert json.loads(before)["steps"] == 8000  # 1e-4 s at the scene's 12.5 ns
+    assert json.loads(before)["steps"] == 4000  # 1e-4 s at the scene's 25 ns
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no staging folder left behind
 
 

@@ -35,7 +35,8 @@ class Trajectory:
     integrator: str = "verlet"    # a name of INTEGRATORS
 
     def rows(self, index) -> "Trajectory":
-        """The same run restricted to the samples index (a slice or an index array)."""
+        """The same run restricted to the samples index (a slice or an index array). The
+        wall force's maximum stays the whole run's (it is not a property of the samples)."""
         return replace(self, time_s=self.time_s[index], position_m=self.position_m[index],
                        velocity_m_s=self.velocity_m_s[index],
                        contact_force_N=self.contact_force_N[index],

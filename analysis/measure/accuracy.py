@@ -25,9 +25,10 @@ from analysis.measure import observables
 from analysis.model.chain import ChainModel
 
 BROKEN = 1.0  # a run whose wall-peak or energy error reaches 100 % has broken down
-# The asymptotic range of an error, in which its slope is the method's order: above the
-# round-off and converged-answer floor (the converged answer is good to ~1e-11, see
-# converged.json) and below 1 %, where the error stops following a power law.
+# The range of an error in which its slope can be the method's order: above 1e-10 (the
+# converged wall peaks agree with Richardson-extrapolated Verlet to 1e-9 or better, see
+# converged.json; a sweep's own floor is cut by `asymptotic`) and below 1 %, where the error
+# stops following a power law.
 ORDER_RANGE = (1e-10, 1e-2)
 
 
@@ -79,11 +80,12 @@ def run_errors(model: ChainModel, traj: Trajectory, table: pd.DataFrame,
     peak, when = observables.step_wall_peak(traj)
     exact, exact_when = observables.step_wall_peak(converged_traj)
     sampled, _ = observables.wall_peak(table)
+    scale = exact if exact > 0 else math.nan  # no wall (or no pulse on it): no wall-peak error
     with np.errstate(invalid="ignore", over="ignore"):
-        out = {"wall_peak_N": peak, "wall_peak_rel_error": abs(peak - exact) / exact,
+        out = {"wall_peak_N": peak, "wall_peak_rel_error": abs(peak - exact) / scale,
                "wall_peak_time_error_s": when - exact_when,
                "sampled_wall_peak_N": sampled,
-               "sampled_wall_peak_rel_error": abs(sampled - exact) / exact,
+               "sampled_wall_peak_rel_error": abs(sampled - exact) / scale,
                "signals_rel_l2": signals_error(model, table, converged_table, grid),
                "energy_rel_error": energy_error(model, table)}
     return {k: (v if math.isfinite(v) else math.nan) for k, v in out.items()}
@@ -95,17 +97,24 @@ def broken(errors: dict) -> bool:
     return any(not math.isfinite(v) or v >= BROKEN for v in values)
 
 
-def observed_order(timesteps, errors) -> float:
-    """Least-squares slope of log error against log timestep over ORDER_RANGE, from the
-    timestep of the smallest error up: below it the error no longer falls with the timestep
-    (round-off of the positions, which grows with the number of steps, or the converged
-    answer's own error). NaN if fewer than three points remain."""
+def asymptotic(timesteps, errors) -> np.ndarray:
+    """Which points of one sweep follow the method's power law: within ORDER_RANGE, and from
+    the timestep of the smallest error up (below it the error no longer falls with the
+    timestep: round-off of the positions, which grows with the number of steps, or the
+    converged answer's own error)."""
     dt, err = np.asarray(timesteps, float), np.asarray(errors, float)
     finite = np.isfinite(err) & (err > 0)
     if not finite.any():
-        return math.nan
+        return finite
     from_floor = dt >= dt[finite][np.argmin(err[finite])]
-    keep = finite & from_floor & (err > ORDER_RANGE[0]) & (err < ORDER_RANGE[1])
+    return finite & from_floor & (err > ORDER_RANGE[0]) & (err < ORDER_RANGE[1])
+
+
+def observed_order(timesteps, errors) -> float:
+    """Least-squares slope of log error against log timestep over the asymptotic points
+    (asymptotic); NaN if fewer than three."""
+    dt, err = np.asarray(timesteps, float), np.asarray(errors, float)
+    keep = asymptotic(dt, err)
     if keep.sum() < 3:
         return math.nan
     return float(np.polyfit(np.log(dt[keep]), np.log(err[keep]), 1)[0])
@@ -134,10 +143,13 @@ def fit_error_model(sweep: pd.DataFrame) -> dict:
         if not orders:
             continue
         p = float(np.median(orders))
-        err, x = rows["wall_peak_rel_error"], rows["timestep_s"] / rows["time_scale_s"]
-        keep = (err > ORDER_RANGE[0]) & (err < ORDER_RANGE[1])
-        model[integrator] = {"order": p, "constant": float((err[keep] / x[keep] ** p).max()),
-                             "observed_orders": orders, "points": int(keep.sum())}
+        ratios = []
+        for _, g in rows.groupby(["scene", "engine"]):
+            keep = asymptotic(g["timestep_s"], g["wall_peak_rel_error"])
+            x = (g["timestep_s"] / g["time_scale_s"])[keep]
+            ratios += list(g["wall_peak_rel_error"][keep] / x ** p)
+        model[integrator] = {"order": p, "constant": float(max(ratios)),
+                             "observed_orders": orders, "points": len(ratios)}
     return model
 
 

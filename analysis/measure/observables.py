@@ -103,7 +103,8 @@ def step_wall_peak(traj: Trajectory) -> tuple[float, float]:
 def wall_peak(table: pd.DataFrame) -> tuple[float, float]:
     """Sampled wall peak: the largest rise of the wall force above its value at t = 0 (N), over
     the output samples, and when (s). Below the step wall peak by up to the force's change
-    over half an output interval (1.3e-4 relative at 0.5 us on the double container)."""
+    over half an output interval (0.9e-4 to 2.8e-4 relative at 0.5 us on the solitary scenes of
+    the accuracy study)."""
     rise = table["wall_N"].to_numpy() - table["wall_N"].iloc[0]
     i = int(np.argmax(rise))
     return float(rise[i]), float(table["time_s"].iloc[i])

@@ -138,7 +138,7 @@ def cost_vs_n(costs: pd.DataFrame, base: Path):
             continue
         ax_t.loglog(g["n_bodies"], g["s_per_step"], marker=marker, color=color, ms=4, lw=1,
                     label=label)
-        ax_m.loglog(g["n_bodies"], g["peak_rss"] / 2**20, marker=marker, color=color, ms=4,
+        ax_m.semilogx(g["n_bodies"], g["peak_rss"] / 2**20, marker=marker, color=color, ms=4,
                     lw=1, label=label)
     ax_t.set_xlabel("bodies in the chain")
     ax_t.set_ylabel("time per step (s)")

@@ -64,12 +64,24 @@ def _breakdown(table: pd.DataFrame) -> list[dict]:
     return rows
 
 
-def _cheapest(table: pd.DataFrame, targets) -> list[dict]:
+def _floor(converged: dict, column: str) -> float:
+    """What the converged answer can vouch for: the larger of its two checks' agreements."""
+    key = "wall_peak" if column == "wall_peak_rel_error" else "signals_rel_l2"
+    return max(converged["self_agreement"][key], converged["richardson_verlet"][key])
+
+
+def _cheapest(table: pd.DataFrame, targets, converged: dict) -> list[dict]:
     rows = []
     for scene in dict.fromkeys(table["scene"]):
         for target in targets:
             for column, what in (("wall_peak_rel_error", "wall peak"),
                                  ("signals_rel_l2", "signals")):
+                floor = _floor(converged[scene], column)
+                if target < floor:
+                    rows.append({"scene": scene, "target": f"{target:g}", "what": what,
+                                 "cheapest": f"not measurable: the converged answer is good to "
+                                             f"{floor:.1g} here", "others": ""})
+                    continue
                 best = accuracy.cheapest(table, scene, target, column)
                 cells = [f"{_method(r['engine'], r['integrator'])}, {_setting(r)}: "
                          f"{r['wall_clock_s'] * 1e3:.3g} ms" for r in best]
@@ -90,6 +102,8 @@ def _output_interval(table: pd.DataFrame) -> list[dict]:
 
 
 def _recommended(table: pd.DataFrame, fits: dict, targets) -> list[dict]:
+    if "verlet" not in fits:
+        return []
     rows = []
     for scene, g in table.groupby("scene", sort=False):
         t_c = g["time_scale_s"].iloc[0]
@@ -100,12 +114,15 @@ def _recommended(table: pd.DataFrame, fits: dict, targets) -> list[dict]:
     return rows
 
 
-def context(root, out: Path, targets=(1e-3, 1e-4, 1e-6)) -> dict | None:
+def context(root, out: Path) -> dict | None:
     """The section's template context; None when the study has not run."""
     table_path = paths.accuracy_file(root, "accuracy.csv")
     if not table_path.exists():
         return None
     table = pd.read_csv(table_path)
+    config = json.loads(paths.accuracy_file(root, "study.json").read_text())
+    targets = config["targets"]
+    timestep_targets = sorted({*targets, 1e-4}, reverse=True)  # and simulate's default
     converged = json.loads(paths.accuracy_file(root, "converged.json").read_text())
     fresh = json.loads(paths.accuracy_file(root, "error_model.json").read_text())
     kept = error_model()
@@ -115,12 +132,15 @@ def context(root, out: Path, targets=(1e-3, 1e-4, 1e-6)) -> dict | None:
         "triple_jump_orders": _order_range(table, "yoshida4",
                                            ["signals_rel_l2", "energy_rel_error"]),
         "verlet_orders": _order_range(table, "verlet", [c for c, _ in QUANTITIES]),
-        "cheapest": _cheapest(table, targets[::2]), "output_interval": _output_interval(table),
-        "recommended": _recommended(table, fresh, targets), "targets": [f"{t:g}" for t in targets],
+        "cheapest": _cheapest(table, targets, converged),
+        "output_interval": _output_interval(table),
+        "recommended": _recommended(table, fresh, timestep_targets),
+        "targets": [f"{t:g}" for t in timestep_targets],
         "fits": [{"integrator": name, "fresh": fit, "kept": kept.get(name)}
                  for name, fit in fresh.items()],
         "figures": [{"title": title, "path": str(paths.accuracy_file(root, f"{name}.png")
                                                  .relative_to(Path(out).parent))}
                     for name, title in FIGURES.items()],
-        "range": accuracy.ORDER_RANGE,
+        "range": accuracy.ORDER_RANGE, "grid_us": config["grid"] * 1e6,
+        "smallest_ns": config["timesteps"]["smallest"] * 1e9,
     }

@@ -13,7 +13,7 @@ import tempfile
 import pandas as pd
 
 from analysis.engines import adaptive, reference
-from analysis.errors import EngineError
+from analysis.errors import EngineError, InputError
 from analysis.measure import accuracy, observables
 from analysis.model import chain
 from analysis.pipeline import steps
@@ -25,8 +25,38 @@ COLUMNS = ["scene", "sweep", "engine", "integrator", "timestep_s", "output_inter
            "energy_rel_error", "steps", "wall_clock_s", "time_scale_s", "chaotic", "status"]
 
 
-def load_config(path):
-    return load_validated(path, "accuracy.schema.json")
+def _whole(ratio: float) -> bool:
+    return abs(ratio - round(ratio)) <= 1e-9 * max(1.0, ratio) and round(ratio) >= 1
+
+
+def load_config(path) -> dict:
+    """The study's configuration: the schema, then what the schema cannot say (one-line
+    InputError naming the file and key)."""
+    config = load_validated(path, "accuracy.schema.json")
+    sweep, grid = config["timesteps"], config["grid"]
+    coarse, fine = config["converged"]["richardson_timesteps"]
+    problems = []
+    if sweep["smallest"] > sweep["largest"]:
+        problems.append(("timesteps", "smallest is larger than largest", "swap them"))
+    for dt in accuracy.ladder(**sweep):
+        if not (_whole(grid / dt) if dt <= grid else _whole(dt / grid)):
+            problems.append(("grid", f"{grid:g} s and the sweep's timestep {dt:g} s are not "
+                             "whole multiples of one another", "use a grid of 1e-6 s with a "
+                             "1-2-5 ladder from 1e-9 s"))
+            break
+    if not fine < coarse:
+        problems.append(("converged.richardson_timesteps", f"[{coarse:g}, {fine:g}]: the second "
+                         "must be smaller than the first", "give e.g. [2.0e-9, 1.0e-9]"))
+    step = config["output_intervals"]["timestep"]
+    for interval in config["output_intervals"]["intervals"]:
+        if not _whole(interval / step):
+            problems.append(("output_intervals.intervals", f"{interval:g} s is not a whole "
+                             f"number of timesteps of {step:g} s", "use multiples of it"))
+            break
+    if problems:
+        key, problem, fix = problems[0]
+        raise InputError(path, key, problem, fix)
+    return config
 
 
 def study_duration(scene, config) -> tuple[float, float | None]:
@@ -137,7 +167,7 @@ def _converged_record(scene, model, converged, exact_table, config, duration,
     extrapolated_table = fine_table.copy()
     extrapolated_table[columns] = accuracy.richardson(coarse_table[columns], fine_table[columns],
                                                       ratio)
-    agreement = abs(extrapolated - peak) / peak
+    agreement = abs(extrapolated - peak) / peak if peak > 0 else math.nan
     return {"scene": scene.name, "wall_peak_N": peak, "wall_peak_time_s": when,
             "method": f"DOP853 at rtol {tight:g} with every contact onset and separation "
                       "located as an event (analysis.engines.adaptive)",
@@ -145,11 +175,13 @@ def _converged_record(scene, model, converged, exact_table, config, duration,
             "time_scale_s": model.shortest_time_scale(),
             "self_agreement": {
                 "tolerance": tight * 10.0,
-                "wall_peak": abs(observables.step_wall_peak(loose)[0] - peak) / peak,
+                "wall_peak": (abs(observables.step_wall_peak(loose)[0] - peak) / peak
+                              if peak > 0 else math.nan),
                 "signals_rel_l2": accuracy.signals_error(model, loose_table, exact_table, grid)},
             "richardson_verlet": {
                 "timesteps_s": [coarse_dt, fine_dt], "wall_peak_N": extrapolated,
                 "wall_peak": agreement,
                 "signals_rel_l2": accuracy.signals_error(model, extrapolated_table, exact_table,
                                                          grid)},
-            "agreeing_digits": math.floor(-math.log10(agreement)) if agreement > 0 else 16}
+            "agreeing_digits": (math.floor(-math.log10(agreement)) if agreement > 0 else
+                                16 if agreement == 0 else None)}

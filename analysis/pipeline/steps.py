@@ -1,12 +1,14 @@
 """The steps of the pipeline, each reading and writing files: what the CLI and the Snakefile
 call, one function per command.
 
-    simulate  = (integrate | render + run_lammps + parse) then signals, into one folder
-    integrate : scene -> reference trajectory.npz (optionally with the striker perturbed)
-    render    : scene -> LAMMPS input and data;  run_lammps: lmp in the work folder
-    parse     : LAMMPS dumps -> trajectory.npz;  signals: trajectory -> signals.csv, summary.json
-    compare   : three run folders -> comparison.json
-    scene_figures, summary_figures, report, calibrate
+    simulate       : one scene in one engine, with guards, horizon and warnings, into a folder
+    reference_run  : the pipeline's reference run and its perturbed twin (signals only)
+    lammps_run     : render, run lmp, parse the dumps, signals, into a run folder
+    scene_outputs  : compare the three runs, then the scene's figures
+    accuracy_scene, accuracy : the accuracy study (one scene; across scenes)
+    summary_figures, report, calibrate
+    integrate, render, run_lammps, parse, signals, compare, scene_figures: the single steps,
+                   for use by hand (e.g. to inspect a rendered LAMMPS input)
 
 Each step imports what it uses inside its body: a step costs only its own imports at
 start-up, and analysis.pipeline.dependencies reads those imports to give each Snakemake
@@ -52,7 +54,7 @@ def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key
     if need > free:
         raise InputError(scene.path, "run", f"the run needs about {need / 2**30:.3g} GiB, "
                          f"{free / 2**30:.1f} GiB are free", "shorten run.duration, lengthen "
-                         "run.output_interval, use fewer beads or --signals-only")
+                         "run.output_interval, use fewer beads, or (reference) --signals-only")
     hours = cost.seconds(scene, engine) / 3600.0
     if hours > max_hours:
         raise InputError(scene.path, "run", f"the run would take about {hours:.3g} h "
@@ -116,7 +118,11 @@ def reference_signals(model, check: bool = True, integrator: str = "verlet"):
         pieces.append(observables.signals(model, traj).iloc[row:])
         overlaps.append(health.largest_overlap(model, traj.rows(slice(row, None))))
 
-    traj = run_reference(model, check, integrator, collect)
+    if integrator == "adaptive":  # no fixed chunks: its (short) trajectory, reduced at the end
+        traj = run_reference(model, check, integrator)
+        collect(traj, 0)
+    else:
+        traj = run_reference(model, check, integrator, collect)
     return traj, pd.concat(pieces, ignore_index=True), max(overlaps)
 
 
@@ -155,13 +161,15 @@ def run_engine(model, engine: str, workdir=None, check: bool = True, integrator=
     raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
 
 
-def warnings_of(model, overlap: tuple[float, str], horizon: float | None,
-                peak_time: float) -> list[str]:
+def warnings_of(model, overlap: tuple[float, str], horizon: float | None, peak_time: float,
+                verified: bool = False) -> list[str]:
     """What the summary says the user cannot take at face value (overlap: the run's largest,
-    health.largest_overlap)."""
+    health.largest_overlap). A timestep verified on the scene (--timestep auto) needs no
+    warning from the steps-per-contact-time rule of thumb."""
     from analysis.measure import health
     from analysis.model import limits
-    found = limits.timestep_warnings(model) + health.overlap_warnings(overlap)
+    found = [] if verified else limits.timestep_warnings(model)
+    found += health.overlap_warnings(overlap)
     if horizon is not None and peak_time > horizon:
         found.append(f"the wall peak at {peak_time * 1e3:.4g} ms comes after the predictability "
                      f"horizon ({horizon * 1e3:.4g} ms): the scene is chaotic there, and a tiny "
@@ -170,16 +178,17 @@ def warnings_of(model, overlap: tuple[float, str], horizon: float | None,
     return found
 
 
-def predictability_horizon(model, reference_table) -> float:
+def predictability_horizon(model, reference_table, integrator: str = "verlet") -> float:
     """The horizon (s) of the model from its reference run's signals and a twin with the
-    striker's speed scaled by 1 + PERTURBATION (analysis.measure.compare)."""
+    striker's speed scaled by 1 + PERTURBATION (analysis.measure.compare), integrated the
+    same way (else the two would differ by their integrators' errors, not by chaos)."""
     from analysis.measure import compare
     from analysis.model import chain
     from analysis.setup import scenes
     twin_model = chain.build(scenes.with_striker_speed_scaled(model.scene,
                                                               1.0 + compare.PERTURBATION))
-    return compare.predictability_horizon(reference_table,
-                                          reference_signals(twin_model, check=False)[1])
+    twin = reference_signals(twin_model, check=False, integrator=integrator)[1]
+    return compare.predictability_horizon(reference_table, twin)
 
 
 def save_trajectory(traj, path) -> None:
@@ -214,24 +223,28 @@ AUTO = "auto"  # --timestep auto: the largest timestep the error model gives for
 TOLERANCE = 1e-4  # default wall-peak tolerance of --timestep auto
 
 
-def auto_scene(scene, tolerance: float, integrator: str):
+def auto_scene(scene, tolerance: float, integrator: str, max_hours: float = MAX_HOURS):
     """The scene at the timestep the accuracy study's error model recommends for a wall-peak
     tolerance, checked on the scene (analysis.measure.auto_timestep), and what the summary
-    records of the choice."""
+    records of the choice. The checking runs are guarded like the run (cost, memory) first."""
     from analysis.errors import InputError
     from analysis.measure import auto_timestep
     from analysis.model import chain
     if not (math.isfinite(tolerance) and 0.0 < tolerance < 1.0):
         raise InputError(scene.path, "--tolerance", f"{tolerance!r} is not a relative error "
                          "between 0 and 1", "give e.g. --tolerance 1e-4")
-    choice = auto_timestep.verified_timestep(chain.build(scene), tolerance, integrator)
+    model = chain.build(scene)
+    first, _ = auto_timestep.recommended_timestep(model, tolerance, integrator)
+    checked_model(scene.with_run(timestep=first / 2.0), "reference", max_hours, "--timestep",
+                  keep_trajectory=False)
+    choice = auto_timestep.verified_timestep(model, tolerance, integrator)
     chosen = {"tolerance": tolerance, **{k: v for k, v in choice.items() if k != "timestep_s"}}
     return scene.with_run(timestep=choice["timestep_s"]), chosen
 
 
 def simulate(scene_path, engine: str, out, timestep=None, duration=None,
              max_hours: float = MAX_HOURS, integrator: str = "verlet",
-             tolerance: float = TOLERANCE, signals_only: bool = False) -> dict:
+             tolerance: float | None = None, signals_only: bool = False) -> dict:
     """Simulate the scene; write out/trajectory.npz, out/signals.csv and out/summary.json
     (and, for LAMMPS, its input, data, log and dumps in out/run/).
 
@@ -253,9 +266,13 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
         raise InputError(scene.path, "--signals-only", "only the reference's fixed-step "
                          "integrators reduce a run to its signals as it goes",
                          "use --engine reference with --integrator verlet or yoshida4")
+    if tolerance is not None and not auto:
+        raise InputError(scene.path, "--tolerance", "it applies to --timestep auto only",
+                         "add --timestep auto, or drop --tolerance")
     chosen = {}
     if auto:
-        scene, chosen = auto_scene(scene, tolerance, integrator)
+        scene, chosen = auto_scene(scene, TOLERANCE if tolerance is None else tolerance,
+                                   integrator, max_hours)
     model = checked_model(scene, engine, max_hours, key, keep_trajectory=not signals_only)
     out = output_folder(out)  # a refused run leaves nothing
     with staged_dir(out) as tmp:
@@ -265,13 +282,15 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
             traj, table = _run_into(model, engine, tmp, integrator)
             overlap = health.largest_overlap(model, traj)
         reference_table = table if engine == "reference" else reference_signals(model)[1]
-        horizon = predictability_horizon(model, reference_table)
-        found = warnings_of(model, overlap, horizon, observables.step_wall_peak(traj)[1])
+        horizon = predictability_horizon(model, reference_table,
+                                         integrator if engine == "reference" else "verlet")
+        found = warnings_of(model, overlap, horizon, observables.step_wall_peak(traj)[1],
+                            verified=bool(chosen) and chosen["verified"])
         if chosen and not chosen["verified"]:
             found.append(f"--timestep auto: the wall peak's error at {model.scene.run.timestep:g} "
                          f"s is estimated at {chosen['estimated_wall_peak_rel_error']:.2g}, over "
-                         f"the tolerance {tolerance:g}, after halving checks (a chaotic scene "
-                         "amplifies every error; see the predictability horizon)")
+                         f"the tolerance {chosen['tolerance']:g}, after halving checks (a "
+                         "chaotic scene amplifies every error; see the predictability horizon)")
         summary = write_signals(model, traj, tmp, {
             **chosen, "predictability_horizon_s": horizon,
             "energy_drift": health.energy_drift(model, table),
@@ -465,5 +484,6 @@ def accuracy(scene_names, config_path, results, costs_csv, out_dir) -> dict:
                                                                float_format="%.17g"))
     write_json(out / "converged.json", converged)
     write_json(out / "error_model.json", model)
+    write_json(out / "study.json", config)  # the configuration the report describes
     accuracy_figures.write_all(table, config, pd.read_csv(costs_csv), out)
     return model

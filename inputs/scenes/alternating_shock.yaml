@@ -47,7 +47,8 @@ gravity: 9.81
 # Sensors: bead 3 (steel) near the top; bead 16 (PTFE) at mid-chain; bead 29 (steel),
 # four beads above the wall.
 sensors: {top: 3, middle: 16, bottom: 29}
-# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 2.08e-8 s (1 us / 48), verified at half
-# of it (the accuracy study's error model, results/accuracy/); 2.0e-8 s is the largest round whole
-# fraction of the output interval below it.
-run: {duration: 1.0e-2, timestep: 2.0e-8, output_interval: 1.0e-6}   # until the heavy striker has left (5-9 ms)
+# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 1.69e-8 s (1 us / 59), the
+# accuracy study's error model checked on this scene by runs at half of it (the report's
+# accuracy section); 1.25e-8 s is the
+# largest round whole fraction of the output interval below it.
+run: {duration: 1.0e-2, timestep: 1.25e-8, output_interval: 1.0e-6}   # until the heavy striker has left (5-9 ms)

@@ -47,7 +47,7 @@ gravity: 9.81
 # Sensors: bead 3 (steel) near the top; bead 16 (PTFE) at mid-chain; bead 29 (steel),
 # four beads above the wall.
 sensors: {top: 3, middle: 16, bottom: 29}
-# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 1.61e-8 s (0.5 us / 31; the
-# accuracy study's error model, verified at half of it, results/accuracy/); 1.25e-8 s is the
-# largest round whole fraction of the output interval below it.
-run: {duration: 2.0e-3, timestep: 1.25e-8, output_interval: 5.0e-7}
+# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 5e-8 s (0.5 us / 10), the
+# accuracy study's error model checked on this scene by runs at half of it (the report's
+# accuracy section).
+run: {duration: 2.0e-3, timestep: 5.0e-8, output_interval: 5.0e-7}

@@ -19,8 +19,9 @@ gravity: 9.81
 # bead 16 in the middle of the PTFE section (beads 12-21), where the pulse is trapped;
 # bead 29, four beads above the wall, in the bottom steel.
 sensors: {top: 4, soft: 16, bottom: 29}
-# Timestep: this scene is chaotic after its predictability horizon (2.5-4.1 ms), and its
-# wall peak cannot be verified to 1e-6 by any timestep (`--timestep auto` reports it so); the
-# accuracy study measures its wall peak before the horizon to 5e-3 at 1e-8 s (results/accuracy/).
-# Claims on it are statements about a chaotic run and are flagged as such in the report.
+# Timestep: this scene is chaotic after its predictability horizon (the report gives it), and
+# its wall peak cannot be verified to 1e-6 by any timestep (`--timestep auto` reports it so);
+# the accuracy study's double_container_shock, a scene like it, has its wall peak before the
+# horizon good to 8e-3 at 1e-8 s (the chain amplifies every error). Claims on it are
+# statements about a chaotic run and are flagged as such.
 run: {duration: 1.0e-2, timestep: 1.0e-8, output_interval: 1.0e-6}   # until the heavy striker has left (5-9 ms)

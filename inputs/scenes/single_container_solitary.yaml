@@ -19,7 +19,7 @@ gravity: 9.81
 # bead 16 in the middle of the PTFE section (beads 12-21), where the pulse is trapped;
 # bead 29, four beads above the wall, in the bottom steel.
 sensors: {top: 4, soft: 16, bottom: 29}
-# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 1.61e-8 s (0.5 us / 31; the
-# accuracy study's error model, verified at half of it, results/accuracy/); 1.25e-8 s is the
-# largest round whole fraction of the output interval below it.
-run: {duration: 2.0e-3, timestep: 1.25e-8, output_interval: 5.0e-7}
+# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 5e-8 s (0.5 us / 10), the
+# accuracy study's error model checked on this scene by runs at half of it (the report's
+# accuracy section).
+run: {duration: 2.0e-3, timestep: 5.0e-8, output_interval: 5.0e-7}

@@ -16,7 +16,8 @@ gravity: 9.81
 # Sensors: bead 4 in the top steel, where the solitary wave has formed (it spans ~5 beads);
 # bead 16 at mid-chain; bead 29, four beads above the wall, as in the experiments.
 sensors: {top: 4, middle: 16, bottom: 29}
-# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 1.27e-8 s (1 us / 79), verified at half
-# of it (the accuracy study's error model, results/accuracy/); 1.25e-8 s is the largest round whole
-# fraction of the output interval below it.
-run: {duration: 1.0e-2, timestep: 1.25e-8, output_interval: 1.0e-6}   # until the heavy striker has left (5-9 ms)
+# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 1.23e-8 s (1 us / 81), the
+# accuracy study's error model checked on this scene by runs at half of it (the report's
+# accuracy section); 1.0e-8 s is the
+# largest round whole fraction of the output interval below it.
+run: {duration: 1.0e-2, timestep: 1.0e-8, output_interval: 1.0e-6}   # until the heavy striker has left (5-9 ms)

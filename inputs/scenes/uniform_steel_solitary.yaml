@@ -16,7 +16,7 @@ gravity: 9.81
 # Sensors: bead 4 in the top steel, where the solitary wave has formed (it spans ~5 beads);
 # bead 16 at mid-chain; bead 29, four beads above the wall, as in the experiments.
 sensors: {top: 4, middle: 16, bottom: 29}
-# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 1.61e-8 s (0.5 us / 31; the
-# accuracy study's error model, verified at half of it, results/accuracy/); 1.25e-8 s is the
-# largest round whole fraction of the output interval below it.
-run: {duration: 2.0e-3, timestep: 1.25e-8, output_interval: 5.0e-7}
+# Timestep: `simulate --timestep auto --tolerance 1e-6` gives 2.5e-8 s (0.5 us / 20), the
+# accuracy study's error model checked on this scene by runs at half of it (the report's
+# accuracy section).
+run: {duration: 2.0e-3, timestep: 2.5e-8, output_interval: 5.0e-7}
