@@ -1,8 +1,9 @@
 """Benchmark: time per integration step on the 33-body paper chain.
 
 Prints ns per step of the reference integrator for the double container (32 beads +
-striker, gravity, wall, magnet), over repeated runs, and for comparison LAMMPS' loop time
-per step on the same chain (its dumps every 50 steps included).
+striker, gravity, wall, magnet; the scene's own run), over repeated runs, and for comparison
+LAMMPS' loop time per step on the same chain (its dumps at the scene's output interval
+included). benchmarks/scale.py measures both engines in more detail.
 Run: make benchmark  (or .venv/bin/python benchmarks/reference_step.py)."""
 
 import statistics
