@@ -114,6 +114,58 @@ def _recommended(table: pd.DataFrame, fits: dict, targets) -> list[dict]:
     return rows
 
 
+def _answers(table: pd.DataFrame, targets, converged: dict) -> list[str]:
+    """The section's answers in sentences, from the data: the cheapest method per target on
+    the predictable scenes, where each method breaks down, and what the output interval does."""
+    predictable = [s for s in dict.fromkeys(table["scene"]) if not
+                   table[table["scene"] == s]["chaotic"].astype(bool).iloc[0]]
+    answers = []
+    for target in targets:
+        for column, what in (("wall_peak_rel_error", "wall peak"), ("signals_rel_l2", "signals")):
+            winners = []
+            for scene in predictable:
+                if target < _floor(converged[scene], column):
+                    continue
+                best = accuracy.cheapest(table, scene, target, column)
+                if best:
+                    winners.append(f"{_method(best[0]['engine'], best[0]['integrator'])} "
+                                   f"({_setting(best[0])}, {best[0]['wall_clock_s'] * 1e3:.2g} ms)"
+                                   f" on {scene}")
+            if winners:
+                answers.append(f"{what.capitalize()} to {target:g}: cheapest is "
+                               + "; ".join(winners) + ".")
+            else:
+                answers.append(f"{what.capitalize()} to {target:g}: not measurable or not reached "
+                               "on the predictable scenes (below the converged answer's floor).")
+    same = table[(table["sweep"] == "timestep") & (table["status"] == "ok")]
+    ref = same[(same["engine"] == "reference") & (same["integrator"] == "verlet")]
+    lmp = same[(same["engine"] == "lammps")]
+    both = ref.merge(lmp, on=["scene", "timestep_s"], suffixes=("_r", "_l"))
+    if len(both):
+        ratio = (both["wall_clock_s_l"] / both["wall_clock_s_r"]).median()
+        agree = (both["wall_peak_N_l"] / both["wall_peak_N_r"] - 1).abs().max()
+        answers.append(f"At the same timestep LAMMPS and the reference make the same error (wall "
+                       f"peaks within {agree:.1g} of each other) and LAMMPS takes a median "
+                       f"{ratio:.0f}x longer (its loop time with dumps every grid interval).")
+    sweep = table[table["sweep"] == "timestep"]
+    for (engine, integrator), g in sweep.groupby(["engine", "integrator"], sort=False):
+        bad = g[g["status"] != "ok"]
+        if len(bad):
+            lo, hi = bad["timestep_s"].min(), bad["timestep_s"].max()
+            where = f"at {lo:g} s" if lo == hi else f"at {lo:g} to {hi:g} s"
+            answers.append(f"{_method(engine, integrator)} breaks down {where} (its first "
+                           "broken timestep on each scene).")
+    rows = table[(table["sweep"] == "output_interval") & table["scene"].isin(predictable)]
+    if len(rows):
+        step = rows.groupby("scene")["wall_peak_rel_error"].first()
+        worst = rows.groupby("output_interval_s")["sampled_wall_peak_rel_error"].max()
+        answers.append("The output interval does not change the wall peak over every step "
+                       f"(error {step.max():.1g} at most here); the peak over the samples is "
+                       "off by up to " + ", ".join(f"{e:.1g} at {iv * 1e6:g} us" for iv, e in
+                                                    worst.items()) + ".")
+    return [a[0].upper() + a[1:] for a in answers]
+
+
 def context(root, out: Path) -> dict | None:
     """The section's template context; None when the study has not run."""
     table_path = paths.accuracy_file(root, "accuracy.csv")
@@ -133,6 +185,7 @@ def context(root, out: Path) -> dict | None:
                                            ["signals_rel_l2", "energy_rel_error"]),
         "verlet_orders": _order_range(table, "verlet", [c for c, _ in QUANTITIES]),
         "cheapest": _cheapest(table, targets, converged),
+        "answers": _answers(table, targets, converged),
         "output_interval": _output_interval(table),
         "recommended": _recommended(table, fresh, timestep_targets),
         "targets": [f"{t:g}" for t in timestep_targets],
