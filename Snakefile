@@ -130,9 +130,17 @@ rule reference_run:
 
 
 rule lammps_run:
-    # LAMMPS: render the input from the model, run lmp, parse its dumps, compute the signals.
+    # LAMMPS: render the input from the model, run lmp, parse its dumps, compute the signals;
+    # then, in the same process, the scene's comparison with the reference runs (and their
+    # perturbed twin) and its figures.
     input:
         scene=SCENE,
+        reference=[
+            path(R, "{scene}", run)
+            for run in ("reference", "perturbed")
+            for path in (paths.signals, paths.summary)
+        ],
+        reference_trajectory=paths.trajectory(R, "{scene}", "reference"),
         code=step_files("lammps_run"),
     output:
         trajectory=paths.trajectory(R, "{scene}", "lammps"),
@@ -140,31 +148,6 @@ rule lammps_run:
         summary=paths.summary(R, "{scene}", "lammps"),
         lammps_input=lammps_file(paths.LAMMPS_INPUT),
         lammps_log=lammps_file(paths.LAMMPS_LOG),
-    params:
-        out=subpath(output.trajectory, parent=True),
-    log:
-        paths.log(R, "lammps", "{scene}"),
-    conda:
-        ENV
-    resources:
-        runtime=30,
-    shell:
-        "python -m analysis lammps-run {input.scene} --out {params.out} > {log} 2>&1"
-
-
-rule scene_outputs:
-    # A scene's comparison of LAMMPS with the reference (and the perturbed twin), then its
-    # figures, in one process.
-    input:
-        scene=SCENE,
-        runs=[
-            path(R, "{scene}", run)
-            for run in paths.RUNS
-            for path in (paths.signals, paths.summary)
-        ],
-        trajectories=[paths.trajectory(R, "{scene}", e) for e in ENGINES],
-        code=step_files("scene_outputs"),
-    output:
         comparison=paths.comparison(R, "{scene}"),
         forces=report(
             paths.scene_figure(R, "{scene}", "forces", "png"),
@@ -176,12 +159,17 @@ rule scene_outputs:
             category="Scenes",
             subcategory="{scene}",
         ),
+    params:
+        out=subpath(output.trajectory, parent=True),
     log:
-        paths.log(R, "scene_outputs", "{scene}"),
+        paths.log(R, "lammps", "{scene}"),
     conda:
         ENV
+    resources:
+        runtime=30,
     shell:
-        "python -m analysis scene-outputs {input.scene} --results results > {log} 2>&1"
+        "python -m analysis lammps-run {input.scene} --out {params.out} --results results"
+        " > {log} 2>&1"
 
 
 rule summary_figures:

@@ -41,7 +41,7 @@ def _reference_run(args):
 
 
 def _lammps_run(args):
-    print(json.dumps(steps.lammps_run(args.scene, args.out)))
+    print(json.dumps(steps.lammps_run(args.scene, args.out, args.results)))
 
 
 def _integrate(args):
@@ -151,8 +151,11 @@ def parser() -> argparse.ArgumentParser:
     ref.add_argument("--out", required=True, help="run folder")
     ref.add_argument("--twin-out", help="also write the twin run with the striker's speed "
                      "perturbed (the predictability check) into this run folder")
-    command("lammps-run", _lammps_run, "the pipeline's LAMMPS run: render, run lmp, parse, "
-            "signals, in one folder").add_argument("--out", required=True, help="run folder")
+    lmp = command("lammps-run", _lammps_run, "the pipeline's LAMMPS run: render, run lmp, "
+                  "parse, signals, in one folder")
+    lmp.add_argument("--out", required=True, help="run folder")
+    lmp.add_argument("--results", help="also write the scene's comparison and figures, from "
+                     "its reference runs under this results root")
     integ = command("integrate", _integrate, "reference integrator: scene -> trajectory.npz",
                     run_options=True)
     integ.add_argument("--out", required=True, help="trajectory .npz")

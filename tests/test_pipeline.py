@@ -39,7 +39,8 @@ def test_dry_run_plans_every_scene():
     result = snakemake("-n", "--forceall", "--quiet", "rules")
     assert result.returncode == 0, result.stderr
     out = result.stdout + result.stderr
-    for rule in ("reference_run", "lammps_run", "scene_outputs"):  # reference_run: and twin
+    for rule in ("reference_run", "lammps_run"):  # reference_run: and its twin; lammps_run:
+        # then the comparison and the figures
         assert _job_count(out, rule) == N_SCENES
     assert _job_count(out, "accuracy_scene") == len(STUDY["scenes"])
     assert _job_count(out, "accuracy") == 1
@@ -141,8 +142,7 @@ def test_tiny_end_to_end_run_with_derived_code_inputs(tmp_path):
             missing = [m for m in recorded["modules"]
                        if str(module_file(m).relative_to(REPO)) not in inputs]
             assert not missing, f"rule {rule} lacks code inputs {missing}"
-    assert {"reference_run", "lammps_run", "scene_outputs", "accuracy_scene", "accuracy",
-            "report"} <= steps_seen
+    assert {"reference_run", "lammps_run", "accuracy_scene", "accuracy", "report"} <= steps_seen
     rows = (work / "results/accuracy/accuracy.csv").read_text()
     assert rows.count("\ntiny,") >= 8  # the sweeps ran (3 methods, tolerance, intervals)
 
@@ -157,7 +157,7 @@ def test_tiny_end_to_end_run_with_derived_code_inputs(tmp_path):
     plan = snakemake("-n", "--quiet", "rules", cwd=work, env=env)
     assert plan.returncode == 0, plan.stderr
     planned = _planned_rules(plan.stdout + plan.stderr)
-    assert {"lammps_run", "scene_outputs", "accuracy_scene", "report"} <= planned
+    assert {"lammps_run", "accuracy_scene", "report"} <= planned
     assert "reference_run" not in planned
 
 

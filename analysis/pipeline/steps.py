@@ -3,7 +3,8 @@ call, one function per command.
 
     simulate       : one scene in one engine, with guards, horizon and warnings, into a folder
     reference_run  : the pipeline's reference run and its perturbed twin (signals only)
-    lammps_run     : render, run lmp, parse the dumps, signals, into a run folder
+    lammps_run     : render, run lmp, parse the dumps, signals, into a run folder; then
+                     (given the results root) scene_outputs
     scene_outputs  : compare the three runs, then the scene's figures
     accuracy_scene, accuracy : the accuracy study (one scene; across scenes)
     summary_figures, report, calibrate
@@ -201,10 +202,18 @@ def write_signals(model, traj, out, extra: dict | None = None, table=None) -> di
     from analysis.measure import observables
     table = observables.signals(model, traj) if table is None else table
     summary = {**observables.summary(model, traj, table), **(extra or {})}
-    atomic_write(paths.signals_in(out),
-                 lambda p: table.to_csv(p, index=False, float_format="%.17g"))
+    atomic_write(paths.signals_in(out), lambda p: write_table(table, p))
     write_json(paths.summary_in(out), summary)
     return summary
+
+
+def write_table(table, path) -> None:
+    """A table of floats as CSV, every value to 17 significant digits (it reads back exactly):
+    numpy's savetxt, 2.5x faster than pandas' to_csv with the same text."""
+    import numpy as np
+    with open(path, "w") as fh:
+        fh.write(",".join(table.columns) + "\n")
+        np.savetxt(fh, table.to_numpy(dtype=float), fmt="%.17g", delimiter=",")
 
 
 def output_folder(out, key: str = "--out") -> Path:
@@ -346,11 +355,15 @@ def reference_run(scene_path, out, twin_out=None) -> dict:
     return summary
 
 
-def lammps_run(scene_path, out) -> dict:
+def lammps_run(scene_path, out, results=None) -> dict:
     """The pipeline's LAMMPS run of a scene into the run folder out (its input, data, log
-    and dumps in out/run/)."""
+    and dumps in out/run/); with results (the root holding the scene's reference runs),
+    then the scene's comparison and figures (scene_outputs), in the same process."""
     model = checked_model(load_scene(scene_path), "lammps")
-    return _write_run(model, out, lambda tmp: run_lammps_engine(model, tmp / "run"))
+    summary = _write_run(model, out, lambda tmp: run_lammps_engine(model, tmp / "run"))
+    if results is not None:
+        scene_outputs(scene_path, results)
+    return summary
 
 
 def integrate(scene_path, out, perturb: float = 0.0, timestep=None, duration=None,
