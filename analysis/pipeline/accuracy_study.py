@@ -17,16 +17,13 @@ from analysis.errors import EngineError, InputError
 from analysis.measure import accuracy, observables
 from analysis.model import chain
 from analysis.pipeline import steps
+from analysis.setup.scenes import is_whole
 from analysis.setup.schema import load_validated
 
 COLUMNS = ["scene", "sweep", "engine", "integrator", "timestep_s", "output_interval_s",
            "tolerance", "wall_peak_N", "wall_peak_rel_error", "wall_peak_time_error_s",
            "sampled_wall_peak_N", "sampled_wall_peak_rel_error", "signals_rel_l2",
            "energy_rel_error", "steps", "wall_clock_s", "time_scale_s", "chaotic", "status"]
-
-
-def _whole(ratio: float) -> bool:
-    return abs(ratio - round(ratio)) <= 1e-9 * max(1.0, ratio) and round(ratio) >= 1
 
 
 def load_config(path) -> dict:
@@ -39,7 +36,7 @@ def load_config(path) -> dict:
     if sweep["smallest"] > sweep["largest"]:
         problems.append(("timesteps", "smallest is larger than largest", "swap them"))
     for dt in accuracy.ladder(**sweep):
-        if not (_whole(grid / dt) if dt <= grid else _whole(dt / grid)):
+        if not (is_whole(grid / dt) if dt <= grid else is_whole(dt / grid)):
             problems.append(("grid", f"{grid:g} s and the sweep's timestep {dt:g} s are not "
                              "whole multiples of one another", "use a grid of 1e-6 s with a "
                              "1-2-5 ladder from 1e-9 s"))
@@ -49,7 +46,7 @@ def load_config(path) -> dict:
                          "must be smaller than the first", "give e.g. [2.0e-9, 1.0e-9]"))
     step = config["output_intervals"]["timestep"]
     for interval in config["output_intervals"]["intervals"]:
-        if not _whole(interval / step):
+        if not is_whole(interval / step):
             problems.append(("output_intervals.intervals", f"{interval:g} s is not a whole "
                              f"number of timesteps of {step:g} s", "use multiples of it"))
             break

@@ -99,7 +99,8 @@ def with_striker_speed_scaled(scene: Scene, factor: float) -> Scene:
     return replace(scene, striker=replace(scene.striker, velocity=scene.striker.velocity * factor))
 
 
-def _is_whole(ratio: float) -> bool:
+def is_whole(ratio: float) -> bool:
+    """Whether a ratio of two times is a whole number of at least 1 (to 1e-9 relative)."""
     return abs(ratio - round(ratio)) <= 1e-9 * max(1.0, abs(ratio)) and round(ratio) >= 1
 
 
@@ -109,12 +110,12 @@ def _check_run(run: Run, path, interval_key: str, duration_key: str,
         if not (math.isfinite(value) and value > 0.0):
             raise InputError(path, key, f"{value!r} is not a positive finite time",
                              "give a time in s greater than 0")
-    if not _is_whole(run.output_interval / run.timestep):
+    if not is_whole(run.output_interval / run.timestep):
         raise InputError(path, interval_key,
                          f"output interval {run.output_interval:g} s is not a whole number of "
                          f"timesteps of {run.timestep:g} s",
                          "choose a timestep that divides the output interval")
-    if not _is_whole(run.duration / run.output_interval):
+    if not is_whole(run.duration / run.output_interval):
         raise InputError(path, duration_key,
                          f"duration {run.duration:g} s is not a whole number of output "
                          f"intervals of {run.output_interval:g} s",
