@@ -94,8 +94,9 @@ def test_signals_only_gives_the_same_signals_with_memory_that_follows_the_output
     path = write_scene(tmp_path, scene_data(wall={"material": "steel316"}, gravity=9.81))
     full = steps.simulate(path, "reference", tmp_path / "full")
     lean = steps.simulate(path, "reference", tmp_path / "lean", signals_only=True)
-    assert {k: v for k, v in full.items() if k not in ("wall_clock_s", "trajectory_kept")} == \
-        {k: v for k, v in lean.items() if k not in ("wall_clock_s", "trajectory_kept")}
+    differ = ("wall_clock_s", "trajectory_kept", "provenance")  # timing, mode, date
+    assert {k: v for k, v in full.items() if k not in differ} == \
+        {k: v for k, v in lean.items() if k not in differ}
     assert (tmp_path / "full/signals.csv").read_text() == (tmp_path / "lean/signals.csv").read_text()
     assert not (tmp_path / "lean/trajectory.npz").exists()
     long = scenes.load(path)  # 100 000 beads, 2 ms sampled every 0.5 us: 4001 samples

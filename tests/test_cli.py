@@ -82,3 +82,20 @@ def test_lammps_engine_from_the_command_line(tmp_path):
     assert summary["engine"] == "lammps" and summary["steps"] == 1000  # 5e-5 s at 50 ns
     assert (out / "run/in.lammps").exists() and (out / "run/log.lammps").exists()
     assert len(pd.read_csv(out / "signals.csv")) == 101  # 5e-5 / 5e-7 + 1 samples
+
+
+def test_every_summary_and_comparison_says_where_it_came_from(tmp_path):
+    """Provenance: code version, tool versions, the inputs' SHA-256, command line, UTC date."""
+    import hashlib
+
+    from analysis import paths, provenance
+    scene = REPO / "inputs/scenes/single_container_solitary.yaml"
+    result = run_cli("simulate", scene, "--out", tmp_path / "out", "--duration", "5e-5")
+    assert result.returncode == 0, result.stderr
+    record = json.loads((tmp_path / "out/summary.json").read_text())["provenance"]
+    assert record["inputs"] == {str(scene): hashlib.sha256(scene.read_bytes()).hexdigest(),
+                                str(paths.MATERIALS): provenance.sha256(paths.MATERIALS)}
+    assert {"lammps", "numba", "numpy", "MDAnalysis", "snakemake"} <= set(record["versions"])
+    assert all(record["versions"][t] for t in ("numba", "numpy", "MDAnalysis", "snakemake"))
+    assert "git_commit" in record["code"] or "package_version" in record["code"]
+    assert "simulate" in record["command"] and record["date_utc"].endswith("+00:00")

@@ -199,9 +199,11 @@ def save_trajectory(traj, path) -> None:
 def write_signals(model, traj, out, extra: dict | None = None, table=None) -> dict:
     """Write out/signals.csv and out/summary.json (with extra keys) from a trajectory (and
     its signals table, if already computed); return the summary."""
+    from analysis import provenance
     from analysis.measure import observables
     table = observables.signals(model, traj) if table is None else table
-    summary = {**observables.summary(model, traj, table), **(extra or {})}
+    summary = {**observables.summary(model, traj, table), **(extra or {}),
+               "provenance": provenance.record(model.scene.path, paths.MATERIALS)}
     atomic_write(paths.signals_in(out), lambda p: write_table(table, p))
     write_json(paths.summary_in(out), summary)
     return summary
@@ -413,10 +415,13 @@ def _read_run(folder):
 
 def compare(lammps_dir, reference_dir, perturbed_dir, out) -> dict:
     """Compare three run folders (signals.csv, summary.json); write the comparison to out."""
+    from analysis import provenance
     from analysis.measure import compare as engines
     (sig_l, sum_l), (sig_r, sum_r) = _read_run(lammps_dir), _read_run(reference_dir)
     sig_p, _ = _read_run(perturbed_dir)
     result = engines.compare(sig_l, sig_r, sig_p, sum_l, sum_r)
+    result["provenance"] = provenance.record(*(paths.summary_in(d) for d in
+                                               (lammps_dir, reference_dir, perturbed_dir)))
     write_json(out, result)
     return result
 
