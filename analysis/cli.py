@@ -18,6 +18,10 @@ from analysis.engines.trajectory import ENGINES, INTEGRATORS
 from analysis.errors import EngineError, InputError, RunError
 from analysis.pipeline import steps
 
+DESCRIPTION = ("Granular containers (Daraio et al., PRL 96, 058002, 2006): simulate a scene in "
+               "LAMMPS or the reference integrator, and the pipeline's steps. Exit status: 0 "
+               "done, 1 an engine failed, 2 a mistake in the input (one line: file, key, fix), "
+               "3 a run went wrong physically, 130 interrupted.")
 RECORD_MODULES = "ANALYSIS_RECORD_MODULES"  # folder: each command writes the modules it imported
 
 
@@ -113,7 +117,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m analysis", description=__doc__.splitlines()[0])
+    p = _Parser(prog="python -m analysis", description=DESCRIPTION)
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     def command(name, func, help, scene=True, run_options=False, auto=False):
