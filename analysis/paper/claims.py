@@ -104,6 +104,12 @@ def speed_between(first: int, last: int) -> Callable[[Run], tuple]:
     return measure
 
 
+def show_speed(values: tuple) -> str:
+    """speed_between's numbers as the table shows them."""
+    speed, amplitude, formula = values
+    return f"{speed:.0f} m/s at {amplitude:.2f} N (formula: {formula:.0f} m/s)"
+
+
 def first_rebound_leak(material: str = "ptfe") -> Callable[[Run], tuple]:
     """metrics.first_rebound_leak of the first section of the material, with the section
     below it and the contacts on its two interfaces, all from the model."""
@@ -179,13 +185,13 @@ CLAIMS = (
           statement="Solitary wave speed in the steel section (single container, beads 4 to 10)",
           paper_experimental="357 m/s", scenes=("single_container_solitary",),
           measure=speed_between(4, 10),
-          show=lambda v: f"{v[0]:.0f} m/s at {v[1]:.2f} N (formula: {v[2]:.0f} m/s)",
+          show=show_speed,
           verdict=Near(357.0, " m/s")),
     Claim(key="ptfe_speed",
           statement="Signal speed in the PTFE section (single container, beads 13 to 20)",
           paper_experimental="137.4 m/s", scenes=("single_container_solitary",),
           measure=speed_between(13, 20),
-          show=lambda v: f"{v[0]:.0f} m/s at {v[1]:.2f} N (formula: {v[2]:.0f} m/s)",
+          show=show_speed,
           verdict=Near(137.4, " m/s")),
     Claim(key="double_traps_longer",
           statement="The double container keeps the energy trapped longer than the single "
