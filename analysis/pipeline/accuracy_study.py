@@ -85,7 +85,8 @@ def _run(model, engine: str, integrator: str, tolerance=None):
 
 
 def _row(scene_name, sweep, engine, integrator, model, traj, error_text, exact, grid,
-         chaotic: bool, tolerance=None) -> dict:
+         chaotic: bool, tolerance=None, table=None) -> dict:
+    """One run's row; table: its signals, if already computed."""
     run = model.scene.run
     row = {"scene": scene_name, "sweep": sweep, "engine": engine, "integrator": integrator,
            "timestep_s": run.timestep, "output_interval_s": run.output_interval,
@@ -93,7 +94,8 @@ def _row(scene_name, sweep, engine, integrator, model, traj, error_text, exact, 
            "chaotic": chaotic}
     if traj is None:
         return {**row, **{k: math.nan for k in COLUMNS if k not in row}, "status": error_text}
-    errors = accuracy.run_errors(model, traj, observables.signals(model, traj), *exact, grid)
+    table = observables.signals(model, traj) if table is None else table
+    errors = accuracy.run_errors(model, traj, table, *exact, grid)
     if integrator == "adaptive":
         row["timestep_s"] = traj.timestep_s  # its mean step
     return {**row, **errors, "steps": traj.steps, "wall_clock_s": traj.wall_clock_s,
@@ -112,6 +114,8 @@ def study_scene(scene_path, config) -> tuple[pd.DataFrame, dict]:
     converged = adaptive.simulate(converged_model, rtol=tight)
     exact = (converged, observables.signals(converged_model, converged))
     rows = []
+    kept = {}  # reference Verlet at the Richardson timesteps: the converged record's check
+    richardson = config["converged"]["richardson_timesteps"]
 
     def at(timestep, interval=None):
         interval = interval or max(grid, timestep)
@@ -122,8 +126,11 @@ def study_scene(scene_path, config) -> tuple[pd.DataFrame, dict]:
         for dt in accuracy.ladder(**config["timesteps"]):
             model = at(dt)
             traj, text = _run(model, engine, integrator)
+            table = observables.signals(model, traj) if traj is not None else None
+            if (engine, integrator) == ("reference", "verlet") and dt in richardson:
+                kept[dt] = (traj, table)
             rows.append(_row(scene.name, "timestep", engine, integrator, model, traj, text,
-                             exact, grid, chaotic))
+                             exact, grid, chaotic, table=table))
             if rows[-1]["status"] != "ok":
                 break
     for tolerance in config["adaptive_tolerances"]:
@@ -138,14 +145,15 @@ def study_scene(scene_path, config) -> tuple[pd.DataFrame, dict]:
                          text, exact, grid, chaotic))
     table = pd.DataFrame(rows, columns=COLUMNS)
     return table, _converged_record(scene, converged_model, converged, exact[1], config,
-                                    duration, horizon)
+                                    duration, horizon, kept)
 
 
 def _converged_record(scene, model, converged, exact_table, config, duration,
-                      horizon) -> dict:
+                      horizon, kept: dict) -> dict:
     """The converged answer's wall peak, and how it is known to be converged: the adaptive
     answer at 10x the tolerance, and the Richardson extrapolation of velocity Verlet from
-    two small timesteps, agree with it (wall peak, and relative L2 of the sampled forces)."""
+    two small timesteps, agree with it (wall peak, and relative L2 of the sampled forces).
+    kept: the sweep's Verlet runs (trajectory, signals) by timestep, reused when present."""
     peak, when = observables.step_wall_peak(converged)
     tight = config["converged"]["tolerance"]
     loose = adaptive.simulate(model, rtol=tight * 10.0)
@@ -153,9 +161,12 @@ def _converged_record(scene, model, converged, exact_table, config, duration,
     grid = config["grid"]
     runs = []
     for dt in config["converged"]["richardson_timesteps"]:
-        verlet_model = chain.build(model.scene.with_run(timestep=dt))
-        traj = reference.simulate(verlet_model)
-        runs.append((dt, traj, observables.signals(verlet_model, traj)))
+        traj, table = kept.get(dt, (None, None))
+        if traj is None:  # not among the sweep's runs (or it failed there)
+            verlet_model = chain.build(model.scene.with_run(timestep=dt))
+            traj = reference.simulate(verlet_model)
+            table = observables.signals(verlet_model, traj)
+        runs.append((dt, traj, table))
     (coarse_dt, coarse, coarse_table), (fine_dt, fine, fine_table) = runs
     ratio = coarse_dt / fine_dt
     extrapolated = accuracy.richardson(observables.step_wall_peak(coarse)[0],
