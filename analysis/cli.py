@@ -31,7 +31,12 @@ def _run(args) -> dict:
 
 def _timestep(text: str) -> float | str:
     """--timestep of simulate: a time in s, or 'auto'."""
-    return text if text == steps.AUTO else float(text)
+    if text == steps.AUTO:
+        return text
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is neither a time in s nor 'auto'") from None
 
 
 def _simulate(args):

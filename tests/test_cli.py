@@ -99,3 +99,27 @@ def test_every_summary_and_comparison_says_where_it_came_from(tmp_path):
     assert all(record["versions"][t] for t in ("numba", "numpy", "MDAnalysis", "snakemake"))
     assert "git_commit" in record["code"] or "package_version" in record["code"]
     assert "simulate" in record["command"] and record["date_utc"].endswith("+00:00")
+
+
+@pytest.mark.parametrize("args,words", [
+    (["--timestep", "banana"], "neither a time in s nor 'auto'"),
+    (["--timestep", "auto", "--tolerance", "nan"], "--tolerance"),
+    (["--tolerance", "1e-4"], "applies to --timestep auto only"),
+    (["--signals-only", "--engine", "lammps"], "--signals-only"),
+])
+def test_new_run_options_refuse_misuse_in_one_line(tmp_path, args, words):
+    scene = REPO / "inputs/scenes/double_container_solitary.yaml"
+    result = run_cli("simulate", scene, "--out", tmp_path / "o", *args)
+    assert result.returncode == 2 and words in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and "fix:" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_auto_timestep_says_so_when_the_pulse_never_reaches_the_wall(tmp_path):
+    scene = REPO / "inputs/scenes/hard/added_force_100N.yaml"  # 0.1 ms: the pulse is still high
+    result = run_cli("simulate", scene, "--out", tmp_path / "o", "--timestep", "auto",
+                     "--duration", "1e-4")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "o/summary.json").read_text())
+    assert not summary["verified"] and summary["wall_peak_N"] == 0.0
+    assert any("does not reach the wall" in w for w in summary["warnings"])

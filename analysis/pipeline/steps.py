@@ -297,7 +297,11 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
                                          integrator if engine == "reference" else "verlet")
         found = warnings_of(model, overlap, horizon, observables.step_wall_peak(traj)[1],
                             verified=bool(chosen) and chosen["verified"])
-        if chosen and not chosen["verified"]:
+        if chosen and not chosen["verified"] and math.isinf(chosen["estimated_wall_peak_rel_error"]):
+            found.append(f"--timestep auto: the pulse does not reach the wall within the run, so "
+                         f"there is no wall peak to check the timestep on; "
+                         f"{model.scene.run.timestep:g} s is the error model's choice, unverified")
+        elif chosen and not chosen["verified"]:
             found.append(f"--timestep auto: the wall peak's error at {model.scene.run.timestep:g} "
                          f"s is estimated at {chosen['estimated_wall_peak_rel_error']:.2g}, over "
                          f"the tolerance {chosen['tolerance']:g}, after halving checks (a "
