@@ -34,13 +34,14 @@ def test_observed_order_ignores_round_off_floor_and_broken_points():
     err = (dt / 1e-6) ** 2 * 1e-4
     err[:3] = [5e-8, 3e-8, 2e-8]  # round-off: the error grows again as the step shrinks
     err[-1] = math.nan            # a broken-down run
-    assert accuracy.observed_order(dt, err) == pytest.approx(2.0, abs=1e-9)
+    assert accuracy.observed_order(dt, err) == pytest.approx(2.0, abs=1e-9)  # exact power law
     assert math.isnan(accuracy.observed_order(dt[:2], err[:2]))  # too few points to fit
 
 
 def test_richardson_removes_the_leading_error_term():
     exact, c = 2.5, 0.7
     value = lambda h: exact + c * h**2  # noqa: E731  a second-order method's answer
+    # exact for an h^2 error, but for round-off
     assert accuracy.richardson(value(1e-3), value(5e-4)) == pytest.approx(exact, rel=1e-14)
 
 
@@ -57,10 +58,10 @@ def test_error_model_fit_and_timestep_choice_invert_each_other():
     chaotic = _sweep(1e3, 2.0, 1e-5, "c").assign(chaotic=True)  # left out of the fit
     rows = pd.concat([_sweep(0.5, 2.0, 1e-5, "a"), _sweep(2.0, 2.0, 2e-5, "b"), chaotic])
     fit = accuracy.fit_error_model(rows)["verlet"]
-    assert fit["order"] == pytest.approx(2.0, abs=1e-9)
-    assert fit["constant"] == pytest.approx(2.0, rel=1e-9)  # the larger of the two: safe side
+    assert fit["order"] == pytest.approx(2.0, abs=1e-9)  # exact power laws: a least-squares fit
+    assert fit["constant"] == pytest.approx(2.0, rel=1e-9)  # the larger C (safe side), to the fit's p
     dt = accuracy.timestep_for(fit, 1e-6, 1e-5)
-    assert accuracy.predicted_error(fit, dt, 1e-5) == pytest.approx(1e-6, rel=1e-12)
+    assert accuracy.predicted_error(fit, dt, 1e-5) == pytest.approx(1e-6, rel=1e-12)  # inverses
 
 
 def test_recommended_timestep_divides_the_output_interval_and_meets_the_model(tmp_path):
@@ -149,6 +150,7 @@ def test_errors_against_the_converged_answer_fall_at_second_order(tmp_path):
                                          exact_table, grid=1e-6))
     ratio = found[0]["signals_rel_l2"] / found[1]["signals_rel_l2"]
     assert 3.0 < ratio < 5.0
+    # the energy error falls 4x too (within 25 %: it is the largest deviation over the run)
     assert found[0]["energy_rel_error"] / found[1]["energy_rel_error"] == pytest.approx(4, rel=0.25)
 
 
