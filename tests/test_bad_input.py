@@ -223,7 +223,10 @@ INTERNAL_RAISES = {("analysis/pipeline/steps.py", "ValueError"),
                    ("analysis/pipeline/dependencies.py", "KeyError"),
                    ("analysis/setup/schema.py", "DuplicateKey"),
                    ("analysis/measure/compare.py", "ValueError")}
-USER_FACING = {"InputError", "EngineError", "RunError", "KeyboardInterrupt"}
+# argparse.ArgumentTypeError: argparse hands it to cli._Parser.error, which prints one line
+# (test_cli.test_new_run_options_refuse_misuse_in_one_line checks --timestep banana).
+USER_FACING = {"InputError", "EngineError", "RunError", "KeyboardInterrupt",
+               "argparse.ArgumentTypeError"}
 
 
 def test_every_raise_site_is_a_one_line_error_or_internal():
