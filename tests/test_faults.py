@@ -15,9 +15,27 @@ from analysis.paths import REPO, SCENES
 SCENE = SCENES / "uniform_steel_solitary.yaml"
 
 
-def start(out, *extra):
-    return subprocess.Popen([sys.executable, "-m", "analysis", "simulate", str(SCENE), "--out",
-                             str(out), *extra], cwd=REPO, stderr=subprocess.PIPE, text=True)
+@pytest.fixture
+def start():
+    """Popen of `simulate SCENE --out OUT *extra`; whatever a test leaves running is killed
+    after it (a failed test must not leave a 2e8-step run loading the machine for the next)."""
+    started = []
+
+    def popen(out, *extra):
+        # SIGINT as at a terminal: a job started in the background (`pytest &`) inherits it
+        # ignored, and Python then installs no Ctrl-C handler
+        started.append(subprocess.Popen([sys.executable, "-m", "analysis", "simulate", str(SCENE),
+                                         "--out", str(out), *extra], cwd=REPO,
+                                        stderr=subprocess.PIPE, text=True,
+                                        preexec_fn=lambda: signal.signal(signal.SIGINT,
+                                                                         signal.SIG_DFL)))
+        return started[-1]
+    yield popen
+    for proc in started:
+        for child in psutil.Process(proc.pid).children(recursive=True) if proc.poll() is None else ():
+            child.kill()
+        proc.kill()
+        proc.wait()
 
 
 def _wait_until_running(proc, seconds):
@@ -25,7 +43,7 @@ def _wait_until_running(proc, seconds):
     assert proc.poll() is None, proc.stderr.read()
 
 
-def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path):
+def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path, start):
     out = tmp_path / "out"
     first = subprocess.run([sys.executable, "-m", "analysis", "simulate", str(SCENE), "--out",
                             str(out), "--duration", "1e-4"], cwd=REPO, capture_output=True)
@@ -45,7 +63,7 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
 
 
 @pytest.mark.lammps
-def test_killing_simulate_ends_lammps_too(tmp_path):
+def test_killing_simulate_ends_lammps_too(tmp_path, start):
     proc = start(tmp_path / "out", "--engine", "lammps", "--duration", "0.5")  # 5e7 steps
     deadline = time.time() + 30
     lmp = []

@@ -49,11 +49,11 @@ def test_effects_are_opt_in(make_model):
 def _net_force(model, position):
     """Force on every body at the given positions, from the integrator's own force routine."""
     n = model.n_bodies
-    f, fc = np.empty(n), np.empty(n - 1)
+    g = np.empty(n + 1)
     wall, body = model.wall, model.body_force()
     reference._forces(position, model.radius[:-1] + model.radius[1:], model.contact_stiffness,
-                      wall.stiffness if wall else None, model.radius[-1], body, f, fc)
-    return f
+                      wall.stiffness if wall else None, model.radius[-1], g)
+    return np.array([reference.net_force(g, body, i) for i in range(n)])
 
 
 @pytest.mark.parametrize("dropped", ["gravity", "added_force", "wall"])

@@ -1,8 +1,8 @@
 """The adaptive reference integrator: DOP853 at tight tolerances, every contact onset and
 separation located as an event, so the answer does not depend on any fixed timestep.
 
-The equations are exactly those of analysis.engines.reference (its ``_forces``, the same
-``hertz_force``): contact c between body c and c+1 with overlap delta_c = radius[c] +
+The equations are exactly those of analysis.engines.reference (its ``_forces`` and
+``net_force``, the same ``hertz_force``): contact c between body c and c+1 with overlap delta_c = radius[c] +
 radius[c+1] - (z[c] - z[c+1]) and force k_c max(delta_c, 0)^1.5, the bottom body's wall
 contact with delta = radius[-1] - z[-1] and the wall's stiffness, plus model.body_force().
 What differs is the time integration: the explicit Runge-Kutta pair of order 8(5,3) of

@@ -3,7 +3,7 @@
 The figures are measured on this project's 2-core machine by benchmarks/scale.py
 (analysis.engines.scaling) on uniform steel chains of 32 to 100 000 beads, one MPI rank:
 
-- reference: 1.5-4 ns per body and step (63 ns per step on 33 bodies, 0.4 ms on 100 001:
+- reference: 1.5-4 ns per body and step (45-55 ns per step on 33 bodies, 0.4 ms on 100 001:
   the arrays leave the cache); ~1 kB per body for the model and its build.
 - LAMMPS: 2.7-3.2 us per step on 33 bodies, 70-110 ns per body and step from 1000 to
   100 000 beads (pair granular ~60 %, the fixes ~20 %), modelled as 1 us + 80 ns per body;

@@ -30,31 +30,46 @@ def hertz_force(k, delta):
 
 
 @njit(cache=True, inline="always")
-def _forces(z, contact_length, k, k_wall, bottom_radius, body_force, f, contact_force):
-    """Fill contact_force (per contact) and f (net force on each body); return the wall force.
+def _forces(z, contact_length, k, k_wall, bottom_radius, g):
+    """Fill g with the contact forces and return the wall force: g[c + 1] is the force of
+    contact c, g[n] the wall force and g[0] = 0, so the net contact force on body i is
+    g[i + 1] - g[i] (net_force), for every body alike (one loop, no edge cases).
 
     contact_length[c] = radius[c] + radius[c+1]: delta_c = contact_length[c] - (z[c] - z[c+1]).
-    k_wall is None without a wall and body_force None without body forces: numba compiles
-    one version per combination with the absent terms left out (a runtime flag would cost
-    a third of the step). The body force is added in the same pass as the contact forces
-    (the same arithmetic as adding it after)."""
+    k_wall is None without a wall: numba compiles one version per case with the absent term
+    left out (a runtime flag would cost a third of the step)."""
     n = z.size
     for c in range(n - 1):
-        contact_force[c] = hertz_force(k[c], contact_length[c] - (z[c] - z[c + 1]))
+        g[c + 1] = hertz_force(k[c], contact_length[c] - (z[c] - z[c + 1]))
     wall = 0.0
     if k_wall is not None:
         wall = hertz_force(k_wall, bottom_radius - z[n - 1])
-    if body_force is not None:
-        f[0] = contact_force[0] + body_force[0]
-        for i in range(1, n - 1):
-            f[i] = contact_force[i] - contact_force[i - 1] + body_force[i]
-        f[n - 1] = wall - contact_force[n - 2] + body_force[n - 1]
-    else:
-        f[0] = contact_force[0]
-        for i in range(1, n - 1):
-            f[i] = contact_force[i] - contact_force[i - 1]
-        f[n - 1] = wall - contact_force[n - 2]
+    g[n] = wall
     return wall
+
+
+@njit(cache=True, inline="always")
+def net_force(g, body_force, i):
+    """The net force on body i (N) from _forces' g, plus its body force unless body_force is
+    None (then compiled out). The same arithmetic as summing per body: g[1] - g[0] = g[1]
+    exactly, since g[0] = 0."""
+    if body_force is not None:
+        return g[i + 1] - g[i] + body_force[i]
+    return g[i + 1] - g[i]
+
+
+@njit(cache=True, inline="always")
+def _record(row, z, v, g, wall, out_z, out_v, out_fc, out_fw):
+    """Write the state into the output arrays' row, element by element: an array slice
+    assignment would check its operands for overlap and copy through a temporary, which
+    cost a fifth of the step at the paper's output interval."""
+    n = z.size
+    for i in range(n):
+        out_z[row, i] = z[i]
+        out_v[row, i] = v[i]
+    for c in range(n - 1):
+        out_fc[row, c] = g[c + 1]
+    out_fw[row] = wall
 
 
 # Substep weights of each integrator, in units of dt: one velocity-Verlet step of w dt per
@@ -66,9 +81,9 @@ SUBSTEPS = {"verlet": (1.0,),
 
 
 @njit(cache=True)
-def _integrate(z, v, f, fc, mass, radius, k, k_wall, body_force, dt, weights, first, stop,
+def _integrate(z, v, f, g, mass, radius, k, k_wall, body_force, dt, weights, first, stop,
                steps_per_sample, peak, offset, out_z, out_v, out_fc, out_fw):
-    """Advance (z, v) in place, with f and fc the forces of the current state, recording
+    """Advance (z, v) in place, with f and g (see _forces) the forces of the current state, recording
     samples first..stop-1 (steps_per_sample steps apart) in rows sample - offset of the
     output arrays; sample 0 is the initial state.
 
@@ -77,7 +92,9 @@ def _integrate(z, v, f, fc, mass, radius, k, k_wall, body_force, dt, weights, fi
     with the next drift, as two additions (v += h f; v += h' f), so the arithmetic is that
     of separate substeps (and of LAMMPS' fix nve) to the last bit. peak = [largest wall
     force, the step it came at] over every step so far, updated in place (held in locals
-    within the loop: writing the array every step would cost a quarter of the step)."""
+    within the loop: writing the array every step would cost a quarter of the step). The net
+    force on each body is formed in the kick loop itself (one pass over the bodies per
+    substep after the contact forces, not two)."""
     n = z.size
     contact_length = radius[:-1] + radius[1:]
     bottom = radius[n - 1]
@@ -86,9 +103,11 @@ def _integrate(z, v, f, fc, mass, radius, k, k_wall, body_force, dt, weights, fi
     for j in range(nw):
         kick[j] = 0.5 * weights[j] * dt / mass
     drift = weights * dt
-    wall = _forces(z, contact_length, k, k_wall, bottom, body_force, f, fc)
+    wall = _forces(z, contact_length, k, k_wall, bottom, g)
+    for i in range(n):
+        f[i] = net_force(g, body_force, i)
     if first == 0:
-        out_z[0], out_v[0], out_fc[0], out_fw[0] = z, v, fc, wall
+        _record(0, z, v, g, wall, out_z, out_v, out_fc, out_fw)
         peak[0], peak[1] = wall, 0.0
         first = 1
     largest, at = peak[0], peak[1]
@@ -100,23 +119,25 @@ def _integrate(z, v, f, fc, mass, radius, k, k_wall, body_force, dt, weights, fi
             z[i] += d * v[i]
         for within in range(steps_per_sample):
             for j in range(nw):
-                wall = _forces(z, contact_length, k, k_wall, bottom, body_force, f, fc)
+                wall = _forces(z, contact_length, k, k_wall, bottom, g)
                 h = kick[j]
                 if within == steps_per_sample - 1 and j == nw - 1:
                     for i in range(n):  # the sample's last closing half kick
+                        f[i] = net_force(g, body_force, i)
                         v[i] += h[i] * f[i]
                 else:
                     following = j + 1 if j + 1 < nw else 0
                     h_next, d = kick[following], drift[following]
                     for i in range(n):
-                        v[i] += h[i] * f[i]
-                        v[i] += h_next[i] * f[i]
+                        fi = net_force(g, body_force, i)
+                        f[i] = fi
+                        v[i] += h[i] * fi
+                        v[i] += h_next[i] * fi
                         z[i] += d * v[i]
             step += 1
             if wall > largest:
                 largest, at = wall, step
-        row = s - offset
-        out_z[row], out_v[row], out_fc[row], out_fw[row] = z, v, fc, wall
+        _record(s - offset, z, v, g, wall, out_z, out_v, out_fc, out_fw)
     peak[0], peak[1] = largest, at
 
 
@@ -126,7 +147,7 @@ def _load_kernel(has_wall: bool, has_body_force: bool) -> None:
     compiles) that version before the timed run: wall_clock_s then measures the integration
     alone."""
     two, one = np.ones(2), np.ones(1)
-    _integrate(two.copy(), two.copy(), np.zeros(2), np.zeros(1), two, two, one,
+    _integrate(two.copy(), two.copy(), np.zeros(2), np.zeros(3), two, two, one,
                1.0 if has_wall else None, two if has_body_force else None, 1e-9, np.ones(1),
                0, 1, 1, np.zeros(2), 0, np.empty((1, 2)), np.empty((1, 2)), np.empty((1, 1)),
                np.empty(1))
@@ -166,7 +187,7 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
     out_fc, out_fw = np.empty((rows, n - 1)), np.empty(rows)
     wall = model.wall
     body_force = model.body_force()
-    z, v, f, fc = model.position.copy(), model.velocity.copy(), np.zeros(n), np.zeros(n - 1)
+    z, v, f, g = model.position.copy(), model.velocity.copy(), np.zeros(n), np.zeros(n + 1)
     fixed = (model.mass, model.radius, model.contact_stiffness,
              wall.stiffness if wall else None, body_force, run.timestep)
     weights = np.array(SUBSTEPS[integrator])
@@ -190,7 +211,7 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
         # kept: sample s in row s; not kept: row 0 the initial state, the chunk's samples after
         offset = 0 if keep_trajectory or first == 0 else first - 1
         start = time.perf_counter()
-        _integrate(z, v, f, fc, *fixed, weights, first, stop, run.steps_per_output, peak,
+        _integrate(z, v, f, g, *fixed, weights, first, stop, run.steps_per_output, peak,
                    offset, out_z, out_v, out_fc, out_fw)
         elapsed += time.perf_counter() - start
         if keep_trajectory or first == 0:

@@ -109,7 +109,10 @@ def _reference_worker() -> None:
     model = chain.build(scene)
     traj = reference.simulate(model, integrator=integrator)
     total = time.perf_counter() - start
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # KiB on Linux
+    # ru_maxrss (KiB on Linux) is the kernel's high-water mark, which it updates lazily: it
+    # can lag the resident size of the moment by a few pages, so the peak is at least that
+    peak = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+               psutil.Process().memory_info().rss)
     print(json.dumps({"n_bodies": model.n_bodies, "steps": traj.steps,
                       "outputs": int(traj.time_s.size), "loop_s": traj.wall_clock_s,
                       "setup_s": total - traj.wall_clock_s, "peak_rss": peak,
