@@ -113,7 +113,6 @@ rule reference_run:
         code=step_files("reference_run"),
     output:
         trajectory=paths.trajectory(R, "{scene}", "reference"),
-        signals=paths.signals(R, "{scene}", "reference"),
         summary=paths.summary(R, "{scene}", "reference"),
         twin_signals=paths.signals(R, "{scene}", "perturbed"),  # signals only: see steps
         twin_summary=paths.summary(R, "{scene}", "perturbed"),
@@ -130,21 +129,20 @@ rule reference_run:
 
 
 rule lammps_run:
-    # LAMMPS: render the input from the model, run lmp, parse its dumps, compute the signals;
-    # then, in the same process, the scene's comparison with the reference runs (and their
-    # perturbed twin) and its figures.
+    # LAMMPS: render the input from the model, run lmp, parse its dumps (deleted once read,
+    # unless the config's keep_dumps is true); then, in the same process, the scene's
+    # comparison with the reference runs (and their perturbed twin) and its figures.
     input:
         scene=SCENE,
         reference=[
-            path(R, "{scene}", run)
-            for run in ("reference", "perturbed")
-            for path in (paths.signals, paths.summary)
+            paths.summary(R, "{scene}", "reference"),
+            paths.trajectory(R, "{scene}", "reference"),
+            paths.summary(R, "{scene}", "perturbed"),
+            paths.signals(R, "{scene}", "perturbed"),
         ],
-        reference_trajectory=paths.trajectory(R, "{scene}", "reference"),
         code=step_files("lammps_run"),
     output:
         trajectory=paths.trajectory(R, "{scene}", "lammps"),
-        signals=paths.signals(R, "{scene}", "lammps"),
         summary=paths.summary(R, "{scene}", "lammps"),
         lammps_input=lammps_file(paths.LAMMPS_INPUT),
         lammps_log=lammps_file(paths.LAMMPS_LOG),
@@ -161,6 +159,7 @@ rule lammps_run:
         ),
     params:
         out=subpath(output.trajectory, parent=True),
+        keep="--keep-dumps" if config.get("keep_dumps", False) else "",
     log:
         paths.log(R, "lammps", "{scene}"),
     conda:
@@ -169,13 +168,13 @@ rule lammps_run:
         runtime=30,
     shell:
         "python -m analysis lammps-run {input.scene} --out {params.out} --results results"
-        " > {log} 2>&1"
+        " {params.keep} > {log} 2>&1"
 
 
 rule summary_figures:
     input:
-        signals=lambda w: [
-            paths.signals(R, scene, e)
+        trajectories=lambda w: [
+            paths.trajectory(R, scene, e)
             for scene in SUMMARY_FIGURES[w.figure]
             for e in ENGINES
         ],

@@ -22,6 +22,8 @@ DESCRIPTION = ("Granular containers (Daraio et al., PRL 96, 058002, 2006): simul
                "LAMMPS or the reference integrator, and the pipeline's steps. Exit status: 0 "
                "done, 1 an engine failed, 2 a mistake in the input (one line: file, key, fix), "
                "3 a run went wrong physically, 130 interrupted.")
+KEEP_DUMPS = ("LAMMPS: keep its dump files in run/ (by default they are deleted once read "
+              "into trajectory.npz, which holds every number they do)")
 RECORD_MODULES = "ANALYSIS_RECORD_MODULES"  # folder: each command writes the modules it imported
 
 
@@ -42,7 +44,8 @@ def _timestep(text: str) -> float | str:
 def _simulate(args):
     print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
                                     integrator=args.integrator, tolerance=args.tolerance,
-                                    signals_only=args.signals_only, **_run(args))))
+                                    signals_only=args.signals_only, keep_dumps=args.keep_dumps,
+                                    **_run(args))))
 
 
 def _reference_run(args):
@@ -50,7 +53,7 @@ def _reference_run(args):
 
 
 def _lammps_run(args):
-    print(json.dumps(steps.lammps_run(args.scene, args.out, args.results)))
+    print(json.dumps(steps.lammps_run(args.scene, args.out, args.results, args.keep_dumps)))
 
 
 def _integrate(args):
@@ -75,7 +78,7 @@ def _signals(args):
 
 
 def _compare(args):
-    result = steps.compare(args.lammps, args.reference, args.perturbed, args.out)
+    result = steps.compare(args.lammps, args.reference, args.perturbed, args.out, args.scene)
     print(json.dumps({k: result[k] for k in ("scene", "wall_peak_N", "wall_peak_agrees")}))
 
 
@@ -152,6 +155,7 @@ def parser() -> argparse.ArgumentParser:
     sim.add_argument("--signals-only", action="store_true",
                      help="reference: keep the signals and summary, not the trajectory (memory "
                           "follows the output, not the chain's length)")
+    sim.add_argument("--keep-dumps", action="store_true", help=KEEP_DUMPS)
     sim.add_argument("--max-hours", type=float, default=steps.MAX_HOURS,
                      help="refuse a run estimated to take longer (h)")
 
@@ -165,6 +169,7 @@ def parser() -> argparse.ArgumentParser:
     lmp.add_argument("--out", required=True, help="run folder")
     lmp.add_argument("--results", help="also write the scene's comparison and figures, from "
                      "its reference runs under this results root")
+    lmp.add_argument("--keep-dumps", action="store_true", help=KEEP_DUMPS)
     integ = command("integrate", _integrate, "reference integrator: scene -> trajectory.npz",
                     run_options=True)
     integ.add_argument("--out", required=True, help="trajectory .npz")
@@ -187,6 +192,8 @@ def parser() -> argparse.ArgumentParser:
     cmp.add_argument("--reference", required=True)
     cmp.add_argument("--perturbed", required=True, help="reference run with a perturbed striker")
     cmp.add_argument("--out", required=True, help="comparison .json")
+    cmp.add_argument("--scene", help="the scene file: needed for run folders without "
+                     "signals.csv (the pipeline's), whose signals come from trajectory.npz")
     outs = command("scene-outputs", _scene_outputs, "a scene's comparison and figures, from its "
                    "three run folders")
     outs.add_argument("--results", default="results")

@@ -11,6 +11,7 @@ from analysis import paths
 from analysis.engines import reference
 from analysis.engines.lammps import dumps, render, run
 from analysis.errors import EngineError
+from analysis.measure import observables
 from analysis.model import chain, hertz
 from analysis.paths import REPO
 from analysis.pipeline.steps import run_engine
@@ -177,6 +178,49 @@ def test_lammps_wall_force_max_over_every_step_agrees_with_reference(make_model,
     assert abs(lmp.wall_force_max_time_s - ref.wall_force_max_time_s) <= lmp.timestep_s * 1.5
     assert lmp.wall_force_max_N >= lmp.wall_force_N.max()
     assert lmp.wall_force_max_N > lmp.wall_force_N.max() * (1 + 1e-9)  # samples miss the peak
+
+
+@pytest.mark.lammps
+def test_lammps_log_shows_energy_conserved(make_model, tmp_path):
+    """log.lammps' thermo (templates/chain.lmp.j2) gives the kinetic, elastic and body-force
+    energies and their sum: the sum stays constant, and each term is what the signals
+    compute from the same run's dumped state."""
+    model = make_model(**{**WALL_SCENE, "run": {"duration": 3.0e-4, "timestep": 1.0e-8,
+                                                 "output_interval": 1.0e-6}})
+    lmp = run_engine(model, "lammps", tmp_path, keep_dumps=True)
+    table = dumps.thermo(tmp_path / paths.LAMMPS_LOG)
+    assert list(table.columns) == ["step", "time", "c_kinetic", "v_elastic", "v_potential",
+                                   "v_total", "v_largest_contact"]
+    assert len(table) == render.THERMO_LINES + 1  # steps 0, 1 %, ..., 100 % of the run
+    signals = observables.signals(model, lmp).set_index(lmp.time_s.round(12))
+    at = signals.loc[(table["step"] * model.scene.run.timestep).round(12)]
+    energy = observables.summary(model, lmp, signals.reset_index(drop=True))["striker_energy_J"]
+    # 1e-10 of the striker's energy: thermo prints 12 digits of energies up to ~10x it
+    # (the static elastic energy); the formulas are the same 2/5 k delta^(5/2) and 1/2 m v^2.
+    for thermo_column, signal in (("c_kinetic", "energy_kinetic_J"),
+                                  ("v_elastic", "energy_elastic_J"),
+                                  ("v_potential", "energy_potential_J")):
+        np.testing.assert_allclose(table[thermo_column], at[signal], rtol=0, atol=1e-10 * energy)
+    # 1e-6 of the striker's energy: velocity Verlet's energy error at 100 steps per contact
+    # time is ~1e-7 of it; a missing term (the wall's, the magnet's) would be ~1e-2.
+    assert np.ptp(table["v_total"]) < 1e-6 * energy
+    rows = np.searchsorted(lmp.time_s, at.index.to_numpy())
+    # 1e-11: the same LAMMPS forces, printed to 12 digits
+    np.testing.assert_allclose(table["v_largest_contact"], lmp.contact_force_N[rows].max(axis=1),
+                               rtol=1e-11)
+
+
+def test_thermo_leaves_the_elastic_energy_out_past_its_contact_limit():
+    """Past ELASTIC_MAX_CONTACTS the thermo's formula would cost more than the steps between
+    its lines: no v_elastic then, and the total says what it sums."""
+    from analysis.engines import scaling
+    short = render.thermo_context(chain.build(scaling.uniform_chain(10, steps=1000)))
+    assert short["elastic"] and short["total"] == "c_kinetic+v_potential+v_elastic"
+    assert short["every"] == render.THERMO_MIN_STEPS  # 1000 steps: not every 10
+    long = render.thermo_context(chain.build(
+        scaling.uniform_chain(render.ELASTIC_MAX_CONTACTS + 1, steps=100_000)))
+    assert long["elastic"] == "" and long["elastic_chunks"] == []
+    assert long["total"] == "c_kinetic+v_potential" and long["every"] == 1000
 
 
 @pytest.mark.lammps

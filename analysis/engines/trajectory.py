@@ -43,17 +43,50 @@ class Trajectory:
                        wall_force_N=self.wall_force_N[index])
 
     def save(self, path) -> None:
-        """An .npz (np.load reads it) deflated at level 1: on a shock run's trajectory 0.18 s
-        to write against 0.27 s for np.savez_compressed's level 6, for the same size (0.3 %)."""
-        with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=1) as zf:
+        """An .npz: the scalars as plain arrays, each sampled float array as pack() gives it
+        (member ``<name>.packed.npy``, shape in ``<name>.shape.npy``), deflated at level 6.
+        Read it with Trajectory.load. Lossless, and 20 % smaller than the plain arrays: the
+        low bytes of a float64 sample are noise that nothing compresses, its high bytes
+        (sign, exponent, leading mantissa) repeat from one sample to the next."""
+        with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=6) as zf:
+            def put(name, array):
+                with zf.open(f"{name}.npy", "w", force_zip64=True) as member:
+                    np.lib.format.write_array(member, np.asarray(array), allow_pickle=False)
             for f in fields(self):
-                with zf.open(f"{f.name}.npy", "w", force_zip64=True) as member:
-                    np.lib.format.write_array(member, np.asarray(getattr(self, f.name)),
-                                              allow_pickle=False)
+                value = getattr(self, f.name)
+                if f.type is np.ndarray:
+                    put(f"{f.name}.packed", pack(value))
+                    put(f"{f.name}.shape", np.array(value.shape, dtype=np.int64))
+                else:
+                    put(f.name, value)
 
     @classmethod
     def load(cls, path) -> "Trajectory":
+        """The trajectory save wrote (or an .npz of plain arrays, one per field)."""
         with np.load(path) as data:
-            # Each stored array becomes the field's own type (0-d arrays -> str, float, int).
-            return cls(**{f.name: data[f.name] if f.type is np.ndarray else f.type(data[f.name])
-                          for f in fields(cls)})
+            def get(f):
+                if f.type is not np.ndarray:  # 0-d arrays -> str, float, int
+                    return f.type(data[f.name])
+                if f"{f.name}.packed" in data:
+                    return unpack(data[f"{f.name}.packed"], tuple(data[f"{f.name}.shape"]))
+                return data[f.name]
+            return cls(**{f.name: get(f) for f in fields(cls)})
+
+
+def pack(array: np.ndarray) -> np.ndarray:
+    """A float64 array (samples along its first axis) as bytes that deflate well, exactly
+    recoverable by unpack: each sample's 64-bit pattern XOR the previous sample's (equal
+    high bytes become zeros), then the bytes grouped by significance (all most significant
+    bytes first, ...): the 8 x size uint8 array of the 'shuffle' filter of HDF5 and Blosc."""
+    bits = np.ascontiguousarray(array, dtype=np.float64).view(np.uint64).copy()
+    if bits.ndim and bits.shape[0] > 1:
+        bits[1:] ^= bits[:-1].copy()
+    return np.ascontiguousarray(bits.reshape(-1).view(np.uint8).reshape(-1, 8).T)
+
+
+def unpack(packed: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """The float64 array of that shape that pack turned into packed."""
+    bits = np.ascontiguousarray(packed.T).view(np.uint64).reshape(shape)
+    if bits.ndim and bits.shape[0] > 1:
+        bits = np.bitwise_xor.accumulate(bits, axis=0)
+    return bits.view(np.float64)

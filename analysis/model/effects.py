@@ -8,7 +8,8 @@ their blocks, each rendered with the effect's fields plus its ``lammps_context``
 
 The reference kernel has one term per *kind* of effect, and an effect says which it is:
 - ``body_force``: a constant force on each body (N, positive up), e.g. gravity, the magnet;
-  the kernel adds the sum of all of them (``body_force``);
+  the kernel adds the sum of all of them (``body_force``); in LAMMPS a fix (ID ``fix`` of
+  its context) whose global scalar is the force's potential energy;
 - ``wall``: a Hertz contact between the bottom bead and a rigid plane at z = 0; the kernel
   evaluates it with the wall's stiffness.
 A velocity-dependent term (contact damping) is the next kind to add: it needs its own term
@@ -37,7 +38,7 @@ class Gravity:
         return -self.acceleration * mass
 
     def lammps_context(self, atom_id: AtomId) -> dict:
-        return {}
+        return {"fix": "gravity"}  # fix gravity: its global scalar is the potential m g z
 
 
 @dataclass(frozen=True)
@@ -58,7 +59,8 @@ class AddedForce:
         return force
 
     def lammps_context(self, atom_id: AtomId) -> dict:
-        return {"atom_ids": [atom_id(b) for b in self.beads]}
+        # fix addforce: its global scalar is the potential -(x . f) of the added forces
+        return {"atom_ids": [atom_id(b) for b in self.beads], "fix": "added_force"}
 
 
 @dataclass(frozen=True)

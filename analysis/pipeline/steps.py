@@ -76,34 +76,32 @@ def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key
 
 def run_reference(model, check: bool = True, integrator: str = "verlet", collect=None):
     """The reference trajectory, checked as it goes by analysis.measure.health (RunError),
-    with a progress line on a terminal. With collect, the trajectory is not kept: each chunk
-    (the initial state, then its new samples from the row given) goes to collect(traj, row)
-    and the last one is returned (analysis.engines.reference.simulate)."""
+    with a progress bar on a terminal and a line on stderr when done. With collect, the
+    trajectory is not kept: each chunk (the initial state, then its new samples from the
+    row given) goes to collect(traj, row) and the last one is returned
+    (analysis.engines.reference.simulate)."""
+    from analysis import progress
     from analysis.measure import health
+    run = model.scene.run
     if integrator == "adaptive":
         from analysis.engines import adaptive
         traj = adaptive.simulate(model)
         if check:
             health.check(model, traj)
-        return traj
-    from analysis.engines import reference
-    end = model.scene.run.duration
-    show = sys.stderr.isatty()
+    else:
+        from analysis.engines import reference
+        with progress.bar(run.steps, f"reference {model.scene.name}", "step") as shown:
+            def on_chunk(traj, first):
+                if check:
+                    health.check(model, traj, first)
+                if collect is not None:
+                    collect(traj, first)
+                shown.update(round(traj.time_s[-1] / run.timestep) - shown.n)
 
-    def on_chunk(traj, first):
-        if check:
-            health.check(model, traj, first)
-        if collect is not None:
-            collect(traj, first)
-        if show:
-            done = traj.time_s[-1]
-            print(f"\rreference: {done / end:6.1%}  t = {done:.4g} s of {end:.4g} s", end="",
-                  file=sys.stderr, flush=True)
-
-    traj = reference.simulate(model, on_chunk=on_chunk, integrator=integrator,
-                              keep_trajectory=collect is None)
-    if show:
-        print(file=sys.stderr)
+            traj = reference.simulate(model, on_chunk=on_chunk, integrator=integrator,
+                                      keep_trajectory=collect is None)
+    progress.note(f"reference ({integrator}): {model.scene.name}: {traj.steps} steps of "
+                  f"{run.timestep:g} s in {traj.wall_clock_s:.3g} s")
     return traj
 
 
@@ -127,15 +125,32 @@ def reference_signals(model, check: bool = True, integrator: str = "verlet"):
     return traj, pd.concat(pieces, ignore_index=True), max(overlaps)
 
 
-def run_lammps_engine(model, workdir, check: bool = True):
-    """Render, run and parse LAMMPS in workdir; the finished run checked by health."""
+def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = False):
+    """Render, run and parse LAMMPS in workdir; the finished run checked by health. The dumps
+    are deleted once read unless keep_dumps (the trajectory holds every number they do).
+    Progress bars on a terminal (lmp's steps from its thermo output, then the dumps' frames),
+    and a line on stderr for each part."""
+    import time
+
+    from analysis import progress
     from analysis.engines.lammps import dumps, render, run
     from analysis.measure import health
+    steps = model.scene.run.steps
     render.render(model, workdir)
-    run.run(workdir)
+    with progress.bar(steps, f"lammps {model.scene.name}", "step") as shown:
+        run.run(workdir, on_step=lambda step: shown.update(step - shown.n))
+    log = Path(workdir) / paths.LAMMPS_LOG
+    progress.note(f"lammps: {model.scene.name}: {steps} steps in {dumps.loop_time(log):.3g} s "
+                  f"(its loop time; {log.name} shows the energies and the largest contact force)")
+    start = time.perf_counter()
     traj = dumps.parse(model, workdir)
+    progress.note(f"lammps: {model.scene.name}: read {traj.time_s.size} frames of its dumps in "
+                  f"{time.perf_counter() - start:.3g} s")
     if check:
         health.check(model, traj)
+    if not keep_dumps:
+        for name in (paths.ATOMS_DUMP, paths.CONTACTS_DUMP):
+            (Path(workdir) / name).unlink(missing_ok=True)
     return traj
 
 
@@ -151,14 +166,16 @@ def check_integrator(engine: str, integrator: str, path, key: str = "--integrato
                          f"not {integrator}", "use --engine reference, or --integrator verlet")
 
 
-def run_engine(model, engine: str, workdir=None, check: bool = True, integrator="verlet"):
-    """Trajectory of the model in one engine; LAMMPS keeps its files in workdir (required)."""
+def run_engine(model, engine: str, workdir=None, check: bool = True, integrator="verlet",
+               keep_dumps: bool = False):
+    """Trajectory of the model in one engine; LAMMPS keeps its files in workdir (required),
+    its dumps only with keep_dumps."""
     from analysis.engines.trajectory import ENGINES
     check_integrator(engine, integrator, model.scene.path)
     if engine == "reference":
         return run_reference(model, check, integrator)
     if engine == "lammps":
-        return run_lammps_engine(model, workdir, check)
+        return run_lammps_engine(model, workdir, check, keep_dumps)
     raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
 
 
@@ -196,15 +213,19 @@ def save_trajectory(traj, path) -> None:
     atomic_write(path, traj.save)
 
 
-def write_signals(model, traj, out, extra: dict | None = None, table=None) -> dict:
-    """Write out/signals.csv and out/summary.json (with extra keys) from a trajectory (and
-    its signals table, if already computed); return the summary."""
+def write_signals(model, traj, out, extra: dict | None = None, table=None,
+                  columns: list[str] | None = None, signals_file: bool = True) -> dict:
+    """Write out/summary.json (with extra keys) and out/signals.csv (only those columns, if
+    given; none without signals_file) from a trajectory (and its signals table, if already
+    computed); return the summary."""
     from analysis import provenance
     from analysis.measure import observables
     table = observables.signals(model, traj) if table is None else table
     summary = {**observables.summary(model, traj, table), **(extra or {}),
                "provenance": provenance.record(model.scene.path, paths.MATERIALS)}
-    atomic_write(paths.signals_in(out), lambda p: write_table(table, p))
+    if signals_file:
+        kept = table if columns is None else table[columns]
+        atomic_write(paths.signals_in(out), lambda p: write_table(kept, p))
     write_json(paths.summary_in(out), summary)
     return summary
 
@@ -255,9 +276,10 @@ def auto_scene(scene, tolerance: float, integrator: str, max_hours: float = MAX_
 
 def simulate(scene_path, engine: str, out, timestep=None, duration=None,
              max_hours: float = MAX_HOURS, integrator: str = "verlet",
-             tolerance: float | None = None, signals_only: bool = False) -> dict:
+             tolerance: float | None = None, signals_only: bool = False,
+             keep_dumps: bool = False) -> dict:
     """Simulate the scene; write out/trajectory.npz, out/signals.csv and out/summary.json
-    (and, for LAMMPS, its input, data, log and dumps in out/run/).
+    (and, for LAMMPS, its input, data and log in out/run/, and its dumps with keep_dumps).
 
     signals_only (reference, fixed-step integrators): no trajectory.npz; the run is reduced
     to its signals as it goes, so memory follows the output, not the chain's length times
@@ -290,7 +312,7 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
         if signals_only:
             traj, table, overlap = reference_signals(model, integrator=integrator)
         else:
-            traj, table = _run_into(model, engine, tmp, integrator)
+            traj, table = _run_into(model, engine, tmp, integrator, keep_dumps)
             overlap = health.largest_overlap(model, traj)
         reference_table = table if engine == "reference" else reference_signals(model)[1]
         horizon = predictability_horizon(model, reference_table,
@@ -316,10 +338,11 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
     return summary
 
 
-def _run_into(model, engine: str, folder: Path, integrator: str = "verlet"):
+def _run_into(model, engine: str, folder: Path, integrator: str = "verlet",
+              keep_dumps: bool = False):
     """Run the model in folder (LAMMPS' files in folder/run) and save its trajectory; return
     the trajectory and its signals table."""
-    traj = run_engine(model, engine, folder / "run", integrator=integrator)
+    traj = run_engine(model, engine, folder / "run", integrator=integrator, keep_dumps=keep_dumps)
     return traj, _saved(model, traj, folder)
 
 
@@ -331,12 +354,14 @@ def _saved(model, traj, folder: Path):
 
 
 def _write_run(model, folder, engine_run) -> dict:
-    """A pipeline run folder (trajectory.npz, signals.csv, summary.json), staged:
-    engine_run(tmp) gives the trajectory."""
+    """A pipeline run folder, staged: trajectory.npz and summary.json (no signals.csv: the
+    signals are a function of the trajectory, computed where they are read, see
+    analysis.pipeline.results.run_signals). engine_run(tmp) gives the trajectory."""
     from analysis.files import staged_dir
     with staged_dir(output_folder(folder)) as tmp:
         traj = engine_run(tmp)
-        return write_signals(model, traj, tmp, table=_saved(model, traj, tmp))
+        return write_signals(model, traj, tmp, table=_saved(model, traj, tmp),
+                             signals_file=False)
 
 
 def reference_run(scene_path, out, twin_out=None) -> dict:
@@ -357,16 +382,20 @@ def reference_run(scene_path, out, twin_out=None) -> dict:
     if twin is not None:
         with staged_dir(output_folder(twin_out)) as tmp:
             traj, table, _ = reference_signals(twin, check=False)
-            write_signals(twin, traj, tmp, {"trajectory_kept": False}, table)
+            # the force signals only: all that the predictability horizon compares
+            write_signals(twin, traj, tmp, {"trajectory_kept": False}, table,
+                          ["time_s", *compare.force_columns(table)])
     return summary
 
 
-def lammps_run(scene_path, out, results=None) -> dict:
-    """The pipeline's LAMMPS run of a scene into the run folder out (its input, data, log
-    and dumps in out/run/); with results (the root holding the scene's reference runs),
-    then the scene's comparison and figures (scene_outputs), in the same process."""
+def lammps_run(scene_path, out, results=None, keep_dumps: bool = False) -> dict:
+    """The pipeline's LAMMPS run of a scene into the run folder out (its input, data and log
+    in out/run/, and its dumps with keep_dumps); with results (the root holding the scene's
+    reference runs), then the scene's comparison and figures (scene_outputs), in the same
+    process."""
     model = checked_model(load_scene(scene_path), "lammps")
-    summary = _write_run(model, out, lambda tmp: run_lammps_engine(model, tmp / "run"))
+    summary = _write_run(model, out, lambda tmp: run_lammps_engine(model, tmp / "run",
+                                                                   keep_dumps=keep_dumps))
     if results is not None:
         scene_outputs(scene_path, results)
     return summary
@@ -410,19 +439,15 @@ def signals(scene_path, trajectory, out, timestep=None, duration=None) -> dict:
                          Trajectory.load(trajectory), out)
 
 
-def _read_run(folder):
-    import pandas as pd
-    folder = Path(folder)
-    return (pd.read_csv(paths.signals_in(folder)),
-            json.loads(paths.summary_in(folder).read_text()))
-
-
-def compare(lammps_dir, reference_dir, perturbed_dir, out) -> dict:
-    """Compare three run folders (signals.csv, summary.json); write the comparison to out."""
+def compare(lammps_dir, reference_dir, perturbed_dir, out, scene_path=None) -> dict:
+    """Compare three run folders (summary.json, and signals.csv or trajectory.npz: the scene
+    is needed for the latter); write the comparison to out."""
     from analysis import provenance
     from analysis.measure import compare as engines
-    (sig_l, sum_l), (sig_r, sum_r) = _read_run(lammps_dir), _read_run(reference_dir)
-    sig_p, _ = _read_run(perturbed_dir)
+    from analysis.pipeline.results import run_signals
+    model = None if scene_path is None else _model(scene_path)
+    sig_l, sig_r, sig_p = (run_signals(d, model) for d in (lammps_dir, reference_dir, perturbed_dir))
+    sum_l, sum_r = (json.loads(paths.summary_in(d).read_text()) for d in (lammps_dir, reference_dir))
     result = engines.compare(sig_l, sig_r, sig_p, sum_l, sum_r)
     result["provenance"] = provenance.record(*(paths.summary_in(d) for d in
                                                (lammps_dir, reference_dir, perturbed_dir)))
@@ -430,12 +455,18 @@ def compare(lammps_dir, reference_dir, perturbed_dir, out) -> dict:
     return result
 
 
+def _model(scene_path):
+    from analysis.model import chain
+    return chain.build(load_scene(scene_path))
+
+
 def scene_outputs(scene_path, results) -> dict:
     """What follows a scene's three runs, in one process: the comparison, then the figures."""
     name = Path(scene_path).stem
     result = compare(paths.run_dir(results, name, "lammps"),
                      paths.run_dir(results, name, "reference"),
-                     paths.run_dir(results, name, "perturbed"), paths.comparison(results, name))
+                     paths.run_dir(results, name, "perturbed"), paths.comparison(results, name),
+                     scene_path)
     scene_figures(scene_path, results, paths.scene_figure(results, name, "forces", "png").parent,
                   paths.comparison(results, name))
     return result

@@ -8,3 +8,23 @@ WALL_COLUMN = f"f_{WALL_FIX}[4]"  # its per-atom contacts array, column 4: fz on
 # First word of the log line with the wall force's running maximum over every step
 # (templates/effects/wall.lmp.j2): "<tag> <force N> at_step <step> step <step printed>".
 WALL_MAX_TAG = "wall_force_max_N"
+
+
+def thermo_rows(log_text: str) -> tuple[list[str], list[list[float]]]:
+    """(column names, rows) of the thermo output in a log (templates/chain.lmp.j2's
+    thermo_style: step, time, energies, the largest contact force), also of a log still
+    being written (its last complete lines)."""
+    names, rows, table = [], [], []
+    for line in log_text.splitlines():
+        words = line.split()
+        if words[:1] == ["Step"]:
+            table = [w.lower() for w in words]
+        elif words[:2] == ["Loop", "time"]:
+            table = []
+        elif table and len(words) == len(table):
+            try:  # other lines (fix print's) come between the rows
+                rows.append([float(w) for w in words])
+                names = table
+            except ValueError:
+                pass
+    return names, rows

@@ -15,21 +15,23 @@
 
 import re
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from MDAnalysis.coordinates.LAMMPS import DumpReader
 
-from analysis import paths
-from analysis.engines.lammps import WALL_COLUMN, WALL_MAX_TAG
+from analysis import paths, progress
+from analysis.engines.lammps import WALL_COLUMN, WALL_MAX_TAG, thermo_rows
 from analysis.engines.trajectory import Trajectory
 from analysis.errors import EngineError
 from analysis.model.chain import ChainModel
 
 
-def read_atoms(path, n_bodies: int, has_wall: bool):
-    """Steps, z (m), vz (m/s) and wall force (N) per frame from the per-atom dump."""
+def read_atoms(path, n_bodies: int, has_wall: bool, on_frame: Callable[[], None] | None = None):
+    """Steps, z (m), vz (m/s) and wall force (N) per frame from the per-atom dump;
+    on_frame() after each frame."""
     columns = ["v_z_full", "v_vz_full"] + ([WALL_COLUMN] if has_wall else [])
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="Reader has no dt information")
@@ -42,12 +44,15 @@ def read_atoms(path, n_bodies: int, has_wall: bool):
             z.append(np.asarray(ts.data["v_z_full"], dtype=float))
             vz.append(np.asarray(ts.data["v_vz_full"], dtype=float))
             wall.append(float(ts.data[WALL_COLUMN][-1]) if has_wall else 0.0)
+            if on_frame is not None:
+                on_frame()
         reader.close()
     return np.array(steps), np.array(z), np.array(vz), np.array(wall)
 
 
-def read_contacts(path) -> pd.DataFrame:
-    """Long table (step, atom_1, atom_2, force_N) of a 'dump local' file."""
+def read_contacts(path, on_frame: Callable[[], None] | None = None) -> pd.DataFrame:
+    """Long table (step, atom_1, atom_2, force_N) of a 'dump local' file; on_frame() after
+    each frame."""
     rows, step, count = [], None, 0
     with open(path) as fh:
         lines = iter(fh)
@@ -60,6 +65,8 @@ def read_contacts(path) -> pd.DataFrame:
                 for _ in range(count):
                     a, b, force = next(lines).split()
                     rows.append((step, int(a), int(b), float(force)))
+                if on_frame is not None:
+                    on_frame()
     return pd.DataFrame(rows, columns=["step", "atom_1", "atom_2", "force_N"])
 
 
@@ -83,14 +90,19 @@ def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int) -> np.
 def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float,
          wall_max: tuple[float, int]) -> Trajectory:
     """The Trajectory of the dumps; wall_max = (largest wall force over every step (N), the
-    step it came at), from ``wall_force_max``."""
+    step it came at), from ``wall_force_max``. A progress bar on a terminal: two reads per
+    frame (the per-atom and the per-contact dump)."""
     run = model.scene.run
-    steps, z, vz, wall = read_atoms(atoms_path, model.n_bodies, model.wall is not None)
+    frames = run.steps // run.steps_per_output + 1
+    with progress.bar(2 * frames, f"reading {model.scene.name}'s dumps", "frame") as shown:
+        steps, z, vz, wall = read_atoms(atoms_path, model.n_bodies, model.wall is not None,
+                                        shown.update)
+        table = read_contacts(contacts_path, shown.update)
     expected = np.arange(0, run.steps + 1, run.steps_per_output)
     if not np.array_equal(steps, expected):
         raise EngineError(f"{atoms_path}: dumped steps {steps[:3]}...{steps[-1:]} are not "
                           f"0, {run.steps_per_output}, ..., {run.steps}")
-    forces = contact_matrix(read_contacts(contacts_path), steps, model.n_bodies)
+    forces = contact_matrix(table, steps, model.n_bodies)
     return Trajectory(engine="lammps", time_s=steps * run.timestep, position_m=z,
                       velocity_m_s=vz, contact_force_N=forces, wall_force_N=wall,
                       timestep_s=run.timestep, steps=run.steps, wall_clock_s=wall_clock_s,
@@ -128,3 +140,12 @@ def parse(model: ChainModel, workdir: Path) -> Trajectory:
                 else (0.0, 0))
     return read(model, workdir / paths.ATOMS_DUMP, workdir / paths.CONTACTS_DUMP,
                 wall_clock_s=loop_time(log), wall_max=wall_max)
+
+
+def thermo(log_path: Path) -> pd.DataFrame:
+    """The run's thermo table from its log (templates/chain.lmp.j2: step, time, c_kinetic,
+    v_elastic, v_potential, v_total (J), v_largest_contact (N))."""
+    names, rows = thermo_rows(Path(log_path).read_text())
+    if not rows:
+        raise EngineError(f"{log_path}: no thermo output")
+    return pd.DataFrame(rows, columns=names)

@@ -28,6 +28,15 @@ from analysis.model.chain import ChainModel
 SKIN = 0.1     # neighbour skin, in diameters
 BIN = 1.0 + SKIN  # bin size, in diameters: the neighbour cutoff (contact distance + skin)
 
+# The thermo output: about THERMO_LINES lines per run (a progress bar follows them), at
+# least THERMO_MIN_STEPS apart, each with the elastic energy of every contact: an
+# equal-style sum LAMMPS re-parses at each line, ~5 us per contact (50 ms a line at 10 000
+# contacts, as much as ~60 steps of that chain), so it is left out past ELASTIC_MAX_CONTACTS.
+THERMO_LINES = 100
+THERMO_MIN_STEPS = 100
+ELASTIC_TERMS_PER_VARIABLE = 200  # terms of the sum per variable (short formulas)
+ELASTIC_MAX_CONTACTS = 1000
+
 
 def atom_id(body: int) -> int:
     """LAMMPS atom id of a body (ids start at 1)."""
@@ -116,6 +125,47 @@ def _types_context(model: ChainModel):
     return body_type, types, pairs
 
 
+def _hertz_energy(stiffness: float, overlap: str) -> str:
+    """LAMMPS formula of a zero-tension Hertz contact's elastic energy 2/5 k max(d, 0)^(5/2),
+    with max(d, 0) written as (|d| + d)/2 (exact; LAMMPS' formulas have no max of two
+    numbers) and the constant 2/5 k / 2^(5/2) folded."""
+    return f"{_full(0.4 * stiffness * 2.0 ** -2.5)}*(abs({overlap})+({overlap}))^2.5"
+
+
+def _full(x: float) -> str:
+    return f"{float(x):.17g}"
+
+
+def thermo_context(model: ChainModel, lines: int = THERMO_LINES) -> dict:
+    """The thermo output's formulas: every (steps/lines), the kinetic energy, the
+    elastic energy of the contacts and the wall (pair granular reports none: a sum over the
+    contacts, in chunks of ELASTIC_TERMS_PER_VARIABLE terms, or [] past ELASTIC_MAX_CONTACTS),
+    the potential of the body forces (their fixes' scalars, less their value at the initial
+    positions, so it starts at 0 like the signals' energy_potential_J) and the total."""
+    r, z = model.radius, model.position
+    terms = []
+    if model.n_bodies - 1 <= ELASTIC_MAX_CONTACTS:
+        terms = [_hertz_energy(k, f"{_full(r[c] + r[c + 1])}-z[{atom_id(c)}]+z[{atom_id(c + 1)}]")
+                 for c, k in enumerate(model.contact_stiffness)]
+        if model.wall is not None:
+            body = model.wall.body
+            terms.append(_hertz_energy(model.wall.stiffness, f"{_full(r[body])}-z[{atom_id(body)}]"))
+    chunks = [" + ".join(terms[i:i + ELASTIC_TERMS_PER_VARIABLE])
+              for i in range(0, len(terms), ELASTIC_TERMS_PER_VARIABLE)]
+    body_force = model.body_force()
+    fixes = [e.lammps_context(atom_id)["fix"] for e in model.effects if e.kind == "body_force"]
+    # the fixes' scalars at the initial positions: -(f . z0) summed
+    offset = 0.0 if body_force is None else float(-(body_force * z).sum())
+    potential = "+".join(f"f_{f}" for f in fixes) + f"-({_full(offset)})" if fixes else "0.0"
+    elastic = "+".join(f"v_elastic_{i}" for i in range(1, len(chunks) + 1))
+    steps = model.scene.run.steps
+    every = max(steps // lines, min(THERMO_MIN_STEPS, steps), 1)
+    return {"every": every, "elastic_chunks": chunks,
+            "elastic": elastic, "potential": potential,
+            "total": "c_kinetic+v_potential" + ("+v_elastic" if elastic else ""),
+            "contacts": model.n_bodies - 1, "max_contacts": ELASTIC_MAX_CONTACTS}
+
+
 def context(model: ChainModel, dumps: bool = True) -> dict:
     """Everything chain.lmp.j2 and chain.data.j2 need, from the model alone. dumps=False
     leaves the per-atom and per-contact dumps out (for timing LAMMPS without its output:
@@ -142,7 +192,8 @@ def context(model: ChainModel, dumps: bool = True) -> dict:
         "effects": [_effect_context(e) for e in model.effects],
         "wall_fix": WALL_FIX if model.wall is not None else "",
         "wall_max_tag": WALL_MAX_TAG,
-        "dumps": dumps,
+        # a timing run (no dumps) prints its thermo at the start and the end only
+        "dumps": dumps, "thermo": thermo_context(model, THERMO_LINES if dumps else 1),
         "atoms_dump": paths.ATOMS_DUMP, "contacts_dump": paths.CONTACTS_DUMP,
         "box": {"xlo": -width, "xhi": width, "ylo": -width, "yhi": width,
                 "zlo": min(0.0, model.position.min()) - width,

@@ -11,9 +11,11 @@ import shutil
 import signal
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from analysis import paths
+from analysis.engines.lammps import thermo_rows
 from analysis.errors import EngineError
 
 
@@ -65,21 +67,32 @@ def _end(proc: subprocess.Popen) -> None:
             continue
 
 
-def run(workdir: Path, ranks: int = 1) -> None:
+FOLLOW_S = 0.5  # how often a running lmp's log is read for its progress
+
+
+def run(workdir: Path, ranks: int = 1, on_step: Callable[[int], None] | None = None) -> None:
     """Run lmp on the work folder's input on ranks MPI ranks; a failure raises EngineError
-    with LAMMPS' ERROR line."""
+    with LAMMPS' ERROR line. on_step(step) is called every FOLLOW_S with the last step of
+    its thermo output so far (its log is flushed at each thermo line)."""
     workdir = Path(workdir)
+    log_path = workdir / paths.LAMMPS_LOG
     cmd = command(ranks)
     # Its own process group, ended with the driver: a killed or interrupted simulate must
     # not leave lmp (and the MPI processes it starts) running and writing dumps.
     proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True)
     try:
-        _, stderr = proc.communicate()
+        while True:
+            try:  # retried after a timeout, communicate loses no output
+                _, stderr = proc.communicate(timeout=FOLLOW_S if on_step else None)
+                break
+            except subprocess.TimeoutExpired:
+                rows = thermo_rows(log_path.read_text() if log_path.exists() else "")[1]
+                if rows:
+                    on_step(int(rows[-1][0]))
     except BaseException:
         _end(proc)
         raise
-    log_path = workdir / paths.LAMMPS_LOG
     log_text = log_path.read_text() if log_path.exists() else ""
     if proc.returncode != 0 or "ERROR" in log_text:
         raise EngineError(f"LAMMPS failed on {workdir / paths.LAMMPS_INPUT} (exit "
