@@ -99,6 +99,16 @@ ACCURACY_OUT = {
 ACCURACY_PNGS = [str(paths.accuracy_file(R, f"{n}.png")) for n in ACCURACY_FIGURE_NAMES]
 
 
+def caption(figure):
+    """A figure's caption file (templates/captions/), for its entry in the HTML report."""
+    return str(paths.caption(figure).relative_to(paths.REPO))
+
+
+# The HTML report (`snakemake --report`, in `make reproduce`) opens on this page, which the
+# report rule writes: the workflow, the claims table, the cross-code check, provenance.
+report: str(paths.report_page(R))
+
+
 rule all:
     input:
         paths.report(R),
@@ -149,11 +159,13 @@ rule lammps_run:
         comparison=paths.comparison(R, "{scene}"),
         forces=report(
             paths.scene_figure(R, "{scene}", "forces", "png"),
+            caption=caption("forces"),
             category="Scenes",
             subcategory="{scene}",
         ),
         space_time=report(
             paths.scene_figure(R, "{scene}", "space_time", "png"),
+            caption=caption("space_time"),
             category="Scenes",
             subcategory="{scene}",
         ),
@@ -244,7 +256,10 @@ rule accuracy:
         code=step_files("accuracy"),
     output:
         **ACCURACY_OUT,
-        figures=report(ACCURACY_PNGS, category="Accuracy"),
+        **{
+            name: report(png, caption=caption(name), category="Accuracy")
+            for name, png in zip(ACCURACY_FIGURE_NAMES, ACCURACY_PNGS)
+        },
         pdfs=[p.replace(".png", ".pdf") for p in ACCURACY_PNGS],
     params:
         scenes=STUDY["scenes"],
@@ -258,8 +273,27 @@ rule accuracy:
         " --results results --costs {input.costs} --out-dir {params.out} > {log} 2>&1"
 
 
+rule claims_timestep:
+    # Every claim on reference runs at its scenes' timesteps and at half of them: the
+    # timestep error each claim carries (the two engines share it at the same timestep).
+    input:
+        scenes=[SCENE.format(scene=s) for s in SCENES],
+        code=step_files("claims_timestep"),
+    output:
+        paths.claims_timestep(R),
+    params:
+        scenes=SCENES,
+    log:
+        paths.log(R, "claims_timestep"),
+    conda:
+        ENV
+    shell:
+        "python -m analysis claims-timestep --scenes {params.scenes} --out {output} > {log} 2>&1"
+
+
 rule report:
     input:
+        claims_timestep=paths.claims_timestep(R),
         accuracy=list(ACCURACY_OUT.values()),
         accuracy_figures=ACCURACY_PNGS,
         comparisons=[paths.comparison(R, scene) for scene in SCENES],
@@ -270,6 +304,7 @@ rule report:
         code=step_files("report"),
     output:
         report=report(paths.report(R), category="Report"),
+        page=paths.report_page(R),
         claims=paths.claims(R),
     params:
         scenes=SCENES,

@@ -95,6 +95,10 @@ def _summary_figures(args):
     steps.summary_figures(args.figure, args.results, args.out_dir, args.scenes_dir)
 
 
+def _claims_timestep(args):
+    steps.claims_timestep(args.scenes, args.out)
+
+
 def _report(args):
     steps.report(args.results, args.scenes, args.figures, args.out, args.scenes_dir)
 
@@ -212,6 +216,10 @@ def parser() -> argparse.ArgumentParser:
     rep.add_argument("--figures", nargs="*", default=[])
     rep.add_argument("--out", required=True)
     rep.add_argument("--scenes-dir", default=str(paths.SCENES))
+    ct = command("claims-timestep", _claims_timestep, "every claim at its scenes' timesteps and "
+                 "at half of them (reference): how much each owes to the timestep", scene=False)
+    ct.add_argument("--scenes", nargs="+", required=True, help="scene names (file stems)")
+    ct.add_argument("--out", required=True, help="JSON file")
 
     acc = command("accuracy-scene", _accuracy_scene,
                   "accuracy study of one scene: its runs against the converged answer")

@@ -8,10 +8,11 @@ the pipeline), laid out as
     <root>/<scene>/comparison.json
     <root>/<scene>/figures/<name>.png|.pdf
     <root>/figures/<name>.png|.pdf                 (figures across scenes)
-    <root>/report.md, <root>/claims.json
+    <root>/report.md, <root>/report.rst (the HTML report's landing page), <root>/claims.json
     <root>/logs/<scene>/<step>.log
     <root>/accuracy/scenes/<scene>.csv, <scene>.json   (the accuracy study, per scene)
     <root>/accuracy/accuracy.csv, converged.json, error_model.json, study.json, cost_vs_n.csv,
+                    claims_timestep.json,
                     <figure>.png|.pdf
 
 A *run* is one engine's integration of a scene: ``reference``, ``lammps``, or
@@ -102,8 +103,27 @@ def report(root) -> Path:
     return Path(root) / "report.md"
 
 
+def report_page(root) -> Path:
+    """The HTML report's landing page (reStructuredText: Snakemake's report renders it)."""
+    return Path(root) / "report.rst"
+
+
 def claims(root) -> Path:
     return Path(root) / "claims.json"
+
+
+def claims_timestep(root) -> Path:
+    """The claims at their scenes' timesteps and at half of them (analysis.paper.claims_timestep)."""
+    return accuracy_dir(root) / "claims_timestep.json"
+
+
+CAPTIONS = TEMPLATES / "captions"
+
+
+def caption(figure: str) -> Path:
+    """What a figure shows and what to look at (plain text, read by report.md and by the
+    HTML report), by the figure's name (its file stem)."""
+    return CAPTIONS / f"{figure}.rst"
 
 
 def log(root, step: str, scene: str | None = None) -> Path:

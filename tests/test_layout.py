@@ -7,7 +7,8 @@ from pathlib import Path
 from analysis.paths import REPO
 
 ROOMS = ["setup", "model", "engines", "measure", "paper", "pipeline"]  # in the order data flows
-BASE = {"errors", "files", "paths", "progress", "provenance", "templating"}  # importable anywhere; import only base
+# importable anywhere; they import only base modules
+BASE = {"errors", "files", "paths", "progress", "provenance", "templating"}
 ENTRY = {"__main__", "cli", "api"}                 # the front doors: may import anything
 
 

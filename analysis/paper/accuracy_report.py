@@ -12,6 +12,7 @@ from analysis import paths
 from analysis.measure import accuracy
 from analysis.measure.auto_timestep import error_model
 from analysis.paper.accuracy_figures import FIGURES, METHOD_STYLE, QUANTITIES
+from analysis.paper.captions import caption
 
 
 def _method(engine: str, integrator: str) -> str:
@@ -191,8 +192,9 @@ def context(root, out: Path) -> dict | None:
         "targets": [f"{t:g}" for t in timestep_targets],
         "fits": [{"integrator": name, "fresh": fit, "kept": kept.get(name)}
                  for name, fit in fresh.items()],
-        "figures": [{"title": title, "path": str(paths.accuracy_file(root, f"{name}.png")
-                                                 .relative_to(Path(out).parent))}
+        "figures": [{"title": title, "caption": caption(name),
+                     "path": str(paths.accuracy_file(root, f"{name}.png")
+                                 .relative_to(Path(out).parent))}
                     for name, title in FIGURES.items()],
         "range": accuracy.ORDER_RANGE, "grid_us": config["grid"] * 1e6,
         "smallest_ns": config["timesteps"]["smallest"] * 1e9,

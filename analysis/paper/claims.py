@@ -274,6 +274,14 @@ def measure(claim: Claim, runs: RunSource, engine: str) -> tuple[float, ...]:
     return tuple(float(x) for x in claim.measure(*(run_of(runs, s, engine) for s in claim.scenes)))
 
 
+def not_evaluated(available: set[str]) -> list[dict]:
+    """The claims evaluate leaves out for want of scenes: key, statement and the scenes
+    missing from ``available`` (a run over a subset of the scenes)."""
+    return [{"key": c.key, "claim": c.statement,
+             "missing": [s for s in c.scenes if s not in available]}
+            for c in CLAIMS if not set(c.scenes) <= available]
+
+
 def evaluate(runs: RunSource, available: set[str], horizons: dict[str, float] | None = None
              ) -> list[dict]:
     """Rows of the claims table for the claims whose scenes are all in ``available``.

@@ -1,11 +1,15 @@
-"""The report: report.md, from the claims, the cross-code comparisons and the figures."""
+"""The report: report.md and the HTML report's landing page report.rst, from the claims, the
+cross-code comparisons and the figures."""
 
 import inspect
+import json
 from pathlib import Path
 
+from analysis import paths, provenance
 from analysis.files import write_json, write_text
 from analysis.measure import compare, metrics, observables
-from analysis.paper import accuracy_report, claims
+from analysis.paper import accuracy_report, claims, claims_timestep
+from analysis.paper.captions import caption
 from analysis.templating import render
 
 # How each quantity is measured: the report quotes these functions' docstrings.
@@ -24,19 +28,54 @@ def docstring(function) -> str:
     return " ".join(inspect.getdoc(function).split())
 
 
+def figure(path: Path, out: Path) -> dict:
+    """A figure of the report: its title (naming its scene, for a scene's figure), its caption
+    (paths.caption of its name) and its path relative to the report."""
+    path = Path(path)
+    name = path.stem
+    words = name.replace("_", " ")
+    # <root>/<scene>/figures/<name>.png is a scene's; <root>/figures/ and <root>/accuracy/ are not
+    scene = path.parent.parent.name if path.parent.name == "figures" and \
+        path.parent.parent != Path(out).parent else None
+    return {"title": f"{scene}: {words}" if scene else words, "scene": scene, "name": name,
+            "caption": caption(name), "path": str(path.relative_to(Path(out).parent))}
+
+
+def timestep_check(row: dict | None) -> str:
+    """A claim's change from its scenes' timesteps to half of them, as the table shows it
+    (analysis.paper.claims_timestep)."""
+    if row is None:
+        return "not checked"
+    words = f"{row['relative_change']:.1e}"
+    if not row["within_tolerance"]:
+        words += f" (over {claims_timestep.TOLERANCE:g}"
+        words += "; the verdict changes)" if row["verdict_changes"] else ")"
+    return words
+
+
+def with_timestep_checks(rows: list[dict], checks: Path) -> list[dict]:
+    """The claims rows with their timestep check (key ``timestep``) from claims_timestep.json,
+    where the pipeline wrote it."""
+    found = ({r["key"]: r for r in json.loads(checks.read_text())} if checks.is_file() else {})
+    return [{**row, "timestep": timestep_check(found.get(row["key"]))} for row in rows]
+
+
 def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple[dict, list]:
     """The report template's context, and the claims rows (claims.json)."""
     comparisons = [results.comparison(s) for s in scenes]
     horizons = {c["scene"]: c["predictability_horizon_s"] for c in comparisons if c["chaotic"]}
-    rows = claims.evaluate(results, set(scenes), horizons)
+    rows = with_timestep_checks(claims.evaluate(results, set(scenes), horizons),
+                                paths.claims_timestep(Path(out).parent))
+    scene_files = [results.model(s).scene.path for s in scenes]
     calibrated = "uniform_steel_solitary" if "uniform_steel_solitary" in scenes else scenes[0]
     striker = results.model(calibrated).scene.striker
     return {
         "claims": rows, "comparisons": comparisons, "tolerance": compare.PEAK_TOLERANCE,
         "perturbation": compare.PERTURBATION, "departure": compare.DEPARTURE,
         "methods": [{"name": n, "text": docstring(m)} for n, m in METHODS],
-        "figures": [{"title": Path(f).stem.replace("_", " "),
-                     "path": str(Path(f).relative_to(Path(out).parent))} for f in figures],
+        "figures": [figure(f, out) for f in figures],
+        "not_evaluated": claims.not_evaluated(set(scenes)), "scenes": scenes,
+        "provenance": provenance.record(*scene_files, paths.MATERIALS),
         "striker": {"drop_height_m": striker.drop_height or 0.0,
                     "velocity_m_s": striker.velocity},
         # the accuracy study's section, when the run source is a results folder that has it
@@ -45,10 +84,14 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
     }, rows
 
 
-def write(results, scenes: list[str], figures: list[Path], out: Path, claims_out: Path) -> None:
-    """Write the report markdown to out and the claims rows to claims_out (JSON).
+def write(results, scenes: list[str], figures: list[Path], out: Path, claims_out: Path,
+          page_out: Path | None = None) -> None:
+    """Write the report markdown to out, the claims rows to claims_out (JSON) and, given
+    page_out, the HTML report's landing page (reStructuredText).
 
     results: a RunSource that also gives ``comparison(scene)`` (analysis.pipeline.results)."""
     ctx, rows = context(results, scenes, figures, out)
     write_json(claims_out, rows)
     write_text(out, render("report.md.j2", ctx))
+    if page_out is not None:
+        write_text(page_out, render("report.rst.j2", ctx))

@@ -494,11 +494,23 @@ def summary_figures(name, results, out_dir, scenes_dir=paths.SCENES) -> None:
 
 
 def report(results, scene_names, figure_paths, out, scenes_dir=paths.SCENES) -> None:
-    """report.md at out and claims.json beside it."""
+    """report.md at out, and beside it claims.json and report.rst (the HTML report's first
+    page)."""
     from analysis.paper import report as paper_report
     from analysis.pipeline.results import Results
-    paper_report.write(Results(results, scenes_dir), list(scene_names), [Path(f) for f in figure_paths],
-                 Path(out), paths.claims(Path(out).parent))
+    root = Path(out).parent
+    paper_report.write(Results(results, scenes_dir), list(scene_names),
+                       [Path(f) for f in figure_paths], Path(out), paths.claims(root),
+                       paths.report_page(root))
+
+
+def claims_timestep(scene_names, out, scenes_dir=paths.SCENES) -> list[dict]:
+    """Every claim on reference runs at its scenes' timesteps and at half of them
+    (analysis.paper.claims_timestep), written to out (JSON)."""
+    from analysis.paper import claims_timestep as check
+    rows = check.sensitivity({n: load_scene(paths.scene_file(n, scenes_dir)) for n in scene_names})
+    write_json(out, rows)
+    return rows
 
 
 def calibrate(scene_path, target_wall_peak: float) -> tuple[float, float]:
