@@ -1,7 +1,11 @@
 """Where things are: the one place that knows the project's folders and file names.
 
-Inputs live in the repository (``REPO``); outputs under a results root (``results/`` in
-the pipeline), laid out as
+Inputs (scenes, materials, schemas, studies) and templates live in the repository's
+``inputs/`` and ``templates/``; a wheel carries the same folders inside the package
+(``analysis/inputs``, ``analysis/templates``, mapped in by pyproject.toml), and this module
+finds them either way. The environment variable GRANULAR_CONTAINERS_INPUTS, if set, names
+another inputs folder laid out as ``inputs/`` (materials.yaml, schemas/, scenes/, studies/).
+Outputs go under a results root (``results/`` in the pipeline), laid out as
 
     <root>/<scene>/<run>/trajectory.npz, signals.csv, summary.json  (perturbed: no trajectory)
     <root>/<scene>/lammps/run/in.lammps, chain.data, log.lammps, atoms.dump, contacts.dump
@@ -20,14 +24,24 @@ Every function takes and returns path-like strings or Paths; given Snakemake wil
 ("{scene}") it returns the pattern, so the Snakefile and the Python code name the same files.
 """
 
+import os
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
-INPUTS = REPO / "inputs"
+from analysis.errors import InputError
+
+PACKAGE = Path(__file__).resolve().parent
+REPO = PACKAGE.parent  # the source checkout (for an installed package: site-packages)
+# Installed from a wheel, the package holds its inputs and templates; a source checkout has
+# them beside the package (an editable install too).
+INSTALLED = (PACKAGE / "inputs").is_dir()
+DATA = PACKAGE if INSTALLED else REPO
+PACKAGED_INPUTS = DATA / "inputs"
+INPUTS_VARIABLE = "GRANULAR_CONTAINERS_INPUTS"
+INPUTS = Path(os.environ.get(INPUTS_VARIABLE) or PACKAGED_INPUTS).absolute()
 SCHEMAS = INPUTS / "schemas"
 MATERIALS = INPUTS / "materials.yaml"
 SCENES = INPUTS / "scenes"
-TEMPLATES = REPO / "templates"
+TEMPLATES = DATA / "templates"
 STUDIES = INPUTS / "studies"
 ACCURACY_STUDY = STUDIES / "accuracy.yaml"
 # The error model simulate --timestep auto uses: the accuracy study's fit, kept in the
@@ -35,6 +49,18 @@ ACCURACY_STUDY = STUDIES / "accuracy.yaml"
 ERROR_MODEL = STUDIES / "error_model.json"
 
 RUNS = ("reference", "perturbed", "lammps")
+
+
+def check_inputs() -> None:
+    """Refuse an inputs folder (GRANULAR_CONTAINERS_INPUTS) without the files every scene
+    needs, before a command reads from it."""
+    missing = [f"{p.name}{'/' if p == SCHEMAS else ''}" for p in (MATERIALS, SCHEMAS)
+               if not p.exists()]
+    if missing:
+        raise InputError(INPUTS, INPUTS_VARIABLE, f"the inputs folder has no "
+                         f"{' and no '.join(missing)}",
+                         f"point {INPUTS_VARIABLE} at a copy of {PACKAGED_INPUTS} "
+                         "(materials.yaml, schemas/, scenes/, studies/), or unset it")
 
 # Files of a LAMMPS work folder.
 LAMMPS_INPUT, LAMMPS_DATA, LAMMPS_LOG = "in.lammps", "chain.data", "log.lammps"

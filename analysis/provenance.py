@@ -5,6 +5,7 @@ Every summary.json and comparison.json carries it (key ``provenance``)."""
 import hashlib
 import subprocess
 import sys
+import tomllib
 from datetime import UTC, datetime
 from functools import cache
 from importlib import metadata
@@ -12,25 +13,38 @@ from pathlib import Path
 
 from analysis import paths
 
+DISTRIBUTION = "granular-containers"  # the package's name in pyproject.toml
 TOOLS = ("lammps", "numba", "numpy", "scipy", "pandas", "MDAnalysis", "snakemake")
 
 
 @cache
+def package_version() -> str:
+    """The version in pyproject.toml (its one home): read from the installed distribution's
+    metadata, or from pyproject.toml itself in a source checkout (where an installed copy of
+    the package, if any, may be older than the code that runs)."""
+    if not paths.INSTALLED and (paths.REPO / "pyproject.toml").is_file():
+        return tomllib.loads((paths.REPO / "pyproject.toml").read_text())["project"]["version"]
+    return metadata.version(DISTRIBUTION)
+
+
+@cache
 def code_version() -> dict:
-    """The git commit of the repository and whether its tree has uncommitted changes, or the
-    installed package's version when the code is not in a git work tree."""
+    """The package's version and, in a source checkout, the git commit and whether the tree
+    has uncommitted changes (an installed package is not a work tree: a virtualenv inside
+    some repository would otherwise report that repository's commit)."""
+    version = {"package_version": package_version()}
+    if paths.INSTALLED:
+        return version
     try:
         commit = subprocess.run(["git", "-C", str(paths.REPO), "rev-parse", "HEAD"],
                                 capture_output=True, text=True, timeout=10, check=True)
         status = subprocess.run(["git", "-C", str(paths.REPO), "status", "--porcelain",
                                  "--untracked-files=no"], capture_output=True, text=True,
                                 timeout=10, check=True)
-        return {"git_commit": commit.stdout.strip(), "dirty": bool(status.stdout.strip())}
+        return {**version, "git_commit": commit.stdout.strip(),
+                "dirty": bool(status.stdout.strip())}
     except (OSError, subprocess.SubprocessError):
-        try:
-            return {"package_version": metadata.version("granular-containers")}
-        except metadata.PackageNotFoundError:
-            return {"package_version": None}
+        return version
 
 
 @cache

@@ -218,8 +218,10 @@ def test_the_catalogue_has_at_least_sixty_cases():
 
 # Raise sites that a user cannot reach through the CLI, each with why (argparse's choices
 # guard the engine name; the step names are the CLI's own; DuplicateKey is caught by
-# schema.read_yaml and becomes an InputError; compare's check guards the pipeline's own files).
-INTERNAL_RAISES = {("analysis/pipeline/steps.py", "ValueError"),
+# schema.read_yaml and becomes an InputError; compare's check guards the pipeline's own files;
+# the package's __getattr__ (for analysis.__version__) answers other names as Python expects).
+INTERNAL_RAISES = {("analysis/__init__.py", "AttributeError"),
+                   ("analysis/pipeline/steps.py", "ValueError"),
                    ("analysis/pipeline/dependencies.py", "KeyError"),
                    ("analysis/setup/schema.py", "DuplicateKey"),
                    ("analysis/measure/compare.py", "ValueError")}
