@@ -1,4 +1,5 @@
-"""Command line: ``python -m analysis simulate SCENE --engine reference|lammps --out DIR``.
+"""Command line: ``granular-containers simulate SCENE --engine reference|lammps --out DIR``
+(the installed command; ``python -m analysis`` is the same from a source checkout).
 
 The other commands are the pipeline's steps, one per Snakemake rule, each a function of
 analysis.pipeline.steps. User mistakes (a bad scene, a bad option) exit with status 2 and
@@ -12,6 +13,7 @@ import math
 import os
 import signal
 import sys
+import textwrap
 
 from analysis import paths
 from analysis.engines.trajectory import ENGINES, INTEGRATORS
@@ -121,106 +123,190 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"error: {self.prog}: {message}; fix: see {self.prog} --help\n")
 
 
-def parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m analysis", description=DESCRIPTION)
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+class _Help(argparse.HelpFormatter):
+    """Each option's help ends with its default, where it has one (argparse's
+    ArgumentDefaultsHelpFormatter also writes 'default: None' for required options, for flags
+    and where the help already says what the default is)."""
+
+    def _split_lines(self, text, width):  # paths and option names are not broken at hyphens
+        return textwrap.wrap(self._whitespace_matcher.sub(" ", text).strip(), width,
+                             break_on_hyphens=False, break_long_words=False)
+
+    def _fill_text(self, text, width, indent):
+        return "\n".join(indent + line for line in self._split_lines(text, width - len(indent)))
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        shown = (action.option_strings and not action.required and "default" not in text
+                 and action.default is not None and action.default is not argparse.SUPPRESS
+                 and not isinstance(action.default, bool))
+        return f"{text} (default: %(default)s)" if shown else text
+
+
+class _Version(argparse.Action):
+    """--version: the package's version, looked up only when asked for."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from analysis import provenance
+        print(provenance.DISTRIBUTION, provenance.package_version())
+        parser.exit()
+
+
+PROG = "granular-containers"  # the installed command (pyproject.toml's [project.scripts])
+EPILOG = (f"Inputs (materials, schemas, scenes, studies) are read from {paths.INPUTS}; set "
+          f"{paths.INPUTS_VARIABLE}=DIR to read them from DIR instead (a folder laid out "
+          "the same way). Scene files given by path are read from that path.")
+SCENE_HELP = f"scene file (YAML), e.g. {paths.scene_file('double_container_solitary')}"
+RESULTS_HELP = "results root, laid out as the pipeline writes it"
+
+
+def parser(prog: str = PROG) -> argparse.ArgumentParser:
+    p = _Parser(prog=prog, description=DESCRIPTION, epilog=EPILOG, formatter_class=_Help)
+    p.add_argument("--version", action=_Version, help="print the package's version and exit")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser,
+                           title="commands", metavar="COMMAND")
 
     def command(name, func, help, scene=True, run_options=False, auto=False):
-        c = sub.add_parser(name, help=help)
+        c = sub.add_parser(name, help=help, description=help[0].upper() + help[1:] + ".",
+                           formatter_class=_Help)
         if scene:
-            c.add_argument("scene", help="inputs/scenes/<name>.yaml")
+            c.add_argument("scene", metavar="SCENE.yaml", help=SCENE_HELP)
         if run_options and auto:
-            c.add_argument("--timestep", type=_timestep,
-                           help="override run.timestep (s), or 'auto': the largest timestep the "
-                                "accuracy study's error model predicts to meet --tolerance")
+            c.add_argument("--timestep", type=_timestep, metavar="S",
+                           help="override the scene's run.timestep, in s, or 'auto': the "
+                                "largest timestep the accuracy study's error model predicts "
+                                "to meet --tolerance (default: the scene's)")
         elif run_options:
-            c.add_argument("--timestep", type=float, help="override run.timestep (s)")
+            c.add_argument("--timestep", type=float, metavar="S",
+                           help="override the scene's run.timestep, in s (default: the scene's)")
         if run_options:
-            c.add_argument("--duration", type=float, help="override run.duration (s)")
+            c.add_argument("--duration", type=float, metavar="S",
+                           help="override the scene's run.duration, in s (default: the scene's)")
         c.set_defaults(func=func)
         return c
 
+    def integrator(c, help):
+        c.add_argument("--integrator", choices=INTEGRATORS, default="verlet",
+                       help=f"time integrator: verlet (velocity Verlet, as LAMMPS' fix nve), "
+                            f"yoshida4 (fourth-order triple jump), adaptive (DOP853 with contact "
+                            f"events){help}")
+
     sim = command("simulate", _simulate, "run one scene in one engine, write signals and summary",
                   run_options=True, auto=True)
-    sim.add_argument("--engine", choices=ENGINES, default="reference")
-    sim.add_argument("--integrator", choices=INTEGRATORS, default="verlet",
-                     help="time integrator (LAMMPS: verlet only)")
-    sim.add_argument("--out", required=True, help="output folder")
-    sim.add_argument("--tolerance", type=float,
+    sim.add_argument("--engine", choices=ENGINES, default="reference",
+                     help="reference: the numba integrator; lammps: LAMMPS' lmp")
+    integrator(sim, "; LAMMPS: verlet only")
+    sim.add_argument("--out", required=True, metavar="DIR",
+                     help="output folder: signals.csv, summary.json, trajectory.npz (replaced "
+                          "only once the run is complete)")
+    sim.add_argument("--tolerance", type=float, metavar="REL",
                      help="with --timestep auto: the wall peak's relative error to meet "
-                          f"(default {steps.TOLERANCE:g})")
+                          f"(default: {steps.TOLERANCE:g})")
     sim.add_argument("--signals-only", action="store_true",
                      help="reference: keep the signals and summary, not the trajectory (memory "
                           "follows the output, not the chain's length)")
-    sim.add_argument("--max-hours", type=float, default=steps.MAX_HOURS,
-                     help="refuse a run estimated to take longer (h)")
+    sim.add_argument("--max-hours", type=float, default=steps.MAX_HOURS, metavar="H",
+                     help="refuse a run estimated to take longer, in hours")
 
     ref = command("reference-run", _reference_run, "the pipeline's reference run: trajectory, "
                   "signals and summary in one folder")
-    ref.add_argument("--out", required=True, help="run folder")
-    ref.add_argument("--twin-out", help="also write the twin run with the striker's speed "
-                     "perturbed (the predictability check) into this run folder")
+    ref.add_argument("--out", required=True, metavar="DIR",
+                     help="run folder: trajectory.npz, signals.csv, summary.json")
+    ref.add_argument("--twin-out", metavar="DIR",
+                     help="also write the twin run, with the striker's speed perturbed (the "
+                          "predictability check), into this run folder (default: no twin)")
     lmp = command("lammps-run", _lammps_run, "the pipeline's LAMMPS run: render, run lmp, "
                   "parse, signals, in one folder")
-    lmp.add_argument("--out", required=True, help="run folder")
-    lmp.add_argument("--results", help="also write the scene's comparison and figures, from "
-                     "its reference runs under this results root")
+    lmp.add_argument("--out", required=True, metavar="DIR",
+                     help="run folder: run/ (LAMMPS input, data, log, dumps), trajectory.npz, "
+                          "signals.csv, summary.json")
+    lmp.add_argument("--results", metavar="DIR",
+                     help="also write the scene's comparison and figures, from its reference "
+                          "runs under this results root (default: not written)")
     integ = command("integrate", _integrate, "reference integrator: scene -> trajectory.npz",
                     run_options=True)
-    integ.add_argument("--out", required=True, help="trajectory .npz")
-    integ.add_argument("--integrator", choices=INTEGRATORS, default="verlet")
-    integ.add_argument("--perturb", type=float, default=0.0,
-                       help="scale the striker's speed by 1 + PERTURB (predictability check)")
+    integ.add_argument("--out", required=True, metavar="FILE", help="trajectory file (.npz)")
+    integrator(integ, "")
+    integ.add_argument("--perturb", type=float, default=0.0, metavar="REL",
+                       help="scale the striker's speed by 1 + REL, the predictability check")
     command("render", _render, "write the LAMMPS input and data files",
-            run_options=True).add_argument("--out", required=True, help="LAMMPS work folder")
+            run_options=True).add_argument("--out", required=True, metavar="DIR",
+                                           help="LAMMPS work folder: in.lammps, chain.data")
     command("run-lammps", _run_lammps, "run lmp in a rendered work folder",
-            scene=False).add_argument("workdir")
+            scene=False).add_argument("workdir", metavar="DIR",
+                                      help="LAMMPS work folder written by render")
     parse = command("parse", _parse, "LAMMPS dumps -> trajectory.npz", run_options=True)
-    parse.add_argument("workdir")
-    parse.add_argument("--out", required=True, help="trajectory .npz")
+    parse.add_argument("workdir", metavar="DIR", help="LAMMPS work folder after run-lammps")
+    parse.add_argument("--out", required=True, metavar="FILE", help="trajectory file (.npz)")
     sig = command("signals", _signals, "trajectory.npz -> signals.csv and summary.json",
                   run_options=True)
-    sig.add_argument("trajectory")
-    sig.add_argument("--out", required=True, help="output folder")
+    sig.add_argument("trajectory", metavar="FILE",
+                     help="trajectory file (.npz) written by integrate or parse")
+    sig.add_argument("--out", required=True, metavar="DIR",
+                     help="output folder: signals.csv, summary.json")
     cmp = command("compare", _compare, "LAMMPS against reference signals", scene=False)
-    cmp.add_argument("--lammps", required=True)
-    cmp.add_argument("--reference", required=True)
-    cmp.add_argument("--perturbed", required=True, help="reference run with a perturbed striker")
-    cmp.add_argument("--out", required=True, help="comparison .json")
+    cmp.add_argument("--lammps", required=True, metavar="DIR",
+                     help="LAMMPS run folder (signals.csv, summary.json)")
+    cmp.add_argument("--reference", required=True, metavar="DIR",
+                     help="reference run folder (signals.csv, summary.json)")
+    cmp.add_argument("--perturbed", required=True, metavar="DIR",
+                     help="run folder of the reference run with a perturbed striker")
+    cmp.add_argument("--out", required=True, metavar="FILE", help="comparison file (.json)")
     outs = command("scene-outputs", _scene_outputs, "a scene's comparison and figures, from its "
                    "three run folders")
-    outs.add_argument("--results", default="results")
+    outs.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
     fig = command("scene-figures", _scene_figures, "force stack and space-time map of a scene")
-    fig.add_argument("--results", default="results")
-    fig.add_argument("--out-dir", required=True)
-    fig.add_argument("--comparison", help="comparison.json: marks a chaotic scene's horizon")
+    fig.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
+    fig.add_argument("--out-dir", required=True, metavar="DIR",
+                     help="folder for the figures (PNG and PDF)")
+    fig.add_argument("--comparison", metavar="FILE",
+                     help="comparison.json: marks a chaotic scene's predictability horizon "
+                          "(default: no mark)")
     summ = command("summary-figures", _summary_figures, "one figure across scenes", scene=False)
-    summ.add_argument("figure", help="a key of analysis.paper.figures.SUMMARY_FIGURES")
-    summ.add_argument("--results", default="results")
-    summ.add_argument("--out-dir", required=True)
-    summ.add_argument("--scenes-dir", default=str(paths.SCENES))
+    summ.add_argument("figure", metavar="FIGURE",
+                      help="a key of analysis.paper.figures.SUMMARY_FIGURES")
+    summ.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
+    summ.add_argument("--out-dir", required=True, metavar="DIR",
+                      help="folder for the figure (PNG and PDF)")
+    summ.add_argument("--scenes-dir", default=str(paths.SCENES), metavar="DIR",
+                      help="folder of the scene files")
     rep = command("report", _report, "claims table and cross-code report", scene=False)
-    rep.add_argument("--results", default="results")
-    rep.add_argument("--scenes", nargs="+", required=True)
-    rep.add_argument("--figures", nargs="*", default=[])
-    rep.add_argument("--out", required=True)
-    rep.add_argument("--scenes-dir", default=str(paths.SCENES))
+    rep.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
+    rep.add_argument("--scenes", nargs="+", required=True, metavar="NAME",
+                     help="scene names (file stems)")
+    rep.add_argument("--figures", nargs="*", default=[], metavar="FILE",
+                     help="figure files the report links to (default: none)")
+    rep.add_argument("--out", required=True, metavar="FILE",
+                     help="report (Markdown); claims.json is written beside it")
+    rep.add_argument("--scenes-dir", default=str(paths.SCENES), metavar="DIR",
+                     help="folder of the scene files")
 
     acc = command("accuracy-scene", _accuracy_scene,
                   "accuracy study of one scene: its runs against the converged answer")
-    acc.add_argument("--config", default=str(paths.ACCURACY_STUDY))
-    acc.add_argument("--out-csv", required=True)
-    acc.add_argument("--out-json", required=True)
+    acc.add_argument("--config", default=str(paths.ACCURACY_STUDY), metavar="FILE",
+                     help="accuracy study (YAML)")
+    acc.add_argument("--out-csv", required=True, metavar="FILE",
+                     help="the scene's runs, one row each (CSV)")
+    acc.add_argument("--out-json", required=True, metavar="FILE",
+                     help="the scene's converged answer (JSON)")
     accs = command("accuracy", _accuracy, "accuracy study across scenes: table, error model, "
                    "figures", scene=False)
-    accs.add_argument("--scenes", nargs="+", required=True)
-    accs.add_argument("--config", default=str(paths.ACCURACY_STUDY))
-    accs.add_argument("--results", default="results")
-    accs.add_argument("--costs", required=True, help="benchmarks/scale.py --out CSV")
-    accs.add_argument("--out-dir", required=True)
+    accs.add_argument("--scenes", nargs="+", required=True, metavar="NAME",
+                      help="scene names (file stems)")
+    accs.add_argument("--config", default=str(paths.ACCURACY_STUDY), metavar="FILE",
+                      help="accuracy study (YAML)")
+    accs.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
+    accs.add_argument("--costs", required=True, metavar="FILE",
+                      help="cost against chain length (CSV of benchmarks/scale.py --out)")
+    accs.add_argument("--out-dir", required=True, metavar="DIR",
+                      help="folder for the table, error model and figures")
 
     cal = command("calibrate", _calibrate, "find the drop height giving a target wall peak")
-    cal.add_argument("--target-wall-peak", type=float, required=True, help="N")
+    cal.add_argument("--target-wall-peak", type=float, required=True, metavar="N",
+                     help="the wall force peak to reach, in N (the uniform steel chain's: 20)")
     return p
 
 
@@ -239,12 +325,13 @@ def _terminate(signum, frame):
     raise KeyboardInterrupt  # so SIGTERM, like Ctrl-C, unwinds: staged outputs removed, lmp ended
 
 
-def main(argv=None) -> int:
+def main(argv=None, prog: str = PROG) -> int:
     """Exit status: 0 done, 1 an engine failed, 2 a user mistake, 3 a run went wrong
     physically (its result is not trustworthy), 130 interrupted."""
-    args = parser().parse_args(argv)
+    args = parser(prog).parse_args(argv)
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
+        paths.check_inputs()
         args.func(args)
         return 0
     except InputError as exc:
