@@ -151,7 +151,8 @@ class _Version(argparse.Action):
 
     def __call__(self, parser, namespace, values, option_string=None):
         from analysis import provenance
-        print(provenance.DISTRIBUTION, provenance.package_version())
+        print(provenance.DISTRIBUTION, provenance.package_version() or
+              "(version unknown: not installed, and no pyproject.toml beside the code)")
         parser.exit()
 
 

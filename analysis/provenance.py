@@ -18,13 +18,17 @@ TOOLS = ("lammps", "numba", "numpy", "scipy", "pandas", "MDAnalysis", "snakemake
 
 
 @cache
-def package_version() -> str:
+def package_version() -> str | None:
     """The version in pyproject.toml (its one home): read from the installed distribution's
     metadata, or from pyproject.toml itself in a source checkout (where an installed copy of
-    the package, if any, may be older than the code that runs)."""
+    the package, if any, may be older than the code that runs); None for a bare copy of the
+    code that is neither."""
     if not paths.INSTALLED and (paths.REPO / "pyproject.toml").is_file():
         return tomllib.loads((paths.REPO / "pyproject.toml").read_text())["project"]["version"]
-    return metadata.version(DISTRIBUTION)
+    try:
+        return metadata.version(DISTRIBUTION)
+    except metadata.PackageNotFoundError:
+        return None
 
 
 @cache
