@@ -1,20 +1,24 @@
-"""The Python API in one call: a scene file in, one engine's run out.
+"""The Python API: a scene file in, one engine's run out; and the two sources of runs.
 
     from analysis.api import simulate
     run = simulate("inputs/scenes/double_container_solitary.yaml")   # reference engine
     run.signals["wall_N"].max(), run.model.n_beads, run.trajectory.contact_force_N.shape
 
-For finished pipeline runs use analysis.pipeline.results.Results; for the pieces,
-analysis.setup.scenes.load, analysis.model.chain.build, analysis.measure.observables.
+``Results(root)`` reads a finished pipeline results folder back, ``MemoryRuns`` holds runs
+made in memory; both are what analysis.paper.claims.evaluate and the figures take. For the
+pieces: analysis.setup.scenes.load, analysis.model.chain.build, analysis.measure.observables.
 """
 
 import tempfile
 from pathlib import Path
 
 from analysis.measure import observables
-from analysis.measure.runs import Run
+from analysis.measure.runs import MemoryRuns, Run
 from analysis.model import chain
 from analysis.pipeline import steps
+from analysis.pipeline.results import Results
+
+__all__ = ["MemoryRuns", "Results", "Run", "simulate"]
 
 
 def simulate(scene, engine: str = "reference", workdir=None, timestep=None, duration=None) -> Run:
