@@ -39,3 +39,33 @@ def test_report_quotes_the_code_and_lists_every_scene(make_model, tmp_path):
     assert f"1 + {compare.PERTURBATION:g}" in text                 # the constant, not prose
     assert f"]({name}/figures/forces.png)" in text                 # relative to the report
     assert json.loads(claims_out.read_text()) == []                # no paper scene: no claim
+    # a subset run: every claim is listed by name as not evaluated, with the scenes it needs
+    assert "Not evaluated in this run" in text
+    assert "Wall force of the uniform steel chain, solitary loading: needs uniform_steel_solitary" in text
+    # the figure's heading names its scene, its caption follows it
+    assert f"### {name}: forces" in text and report.caption("forces") in text
+    assert report.caption("forces")  # the caption file exists and is not empty
+    # the provenance section names the scene file it was computed from
+    assert f"`{model.scene.path}`: `" in text
+
+
+def test_report_page_is_valid_restructured_text(make_model, tmp_path):
+    """report.rst (the HTML report's first page) renders without a docutils warning: the
+    claims table is a table, not an error message in the report."""
+    import docutils.core
+    import docutils.utils
+    model = make_model(wall={"material": "steel316"})
+    name = model.scene.name
+    traj = reference.simulate(model)
+    summary = write_signals(model, traj, tmp_path / "run")
+    table = observables.signals(model, traj)
+    runs = Runs({name: compare.compare(table, table, table, summary, summary)})
+    runs.add(model, traj)
+    runs.add(model, replace(traj, engine="lammps"))
+    out, page = tmp_path / "results/report.md", tmp_path / "results/report.rst"
+    report.write(runs, [name], [], out, tmp_path / "results/claims.json", page)
+    strict = {"report_level": docutils.utils.Reporter.WARNING_LEVEL,
+              "halt_level": docutils.utils.Reporter.WARNING_LEVEL}  # a warning raises
+    html = docutils.core.publish_string(page.read_text(), writer="html",
+                                        settings_overrides=strict)
+    assert b"<table" in html and b"Provenance" in html and b"Not evaluated" in html

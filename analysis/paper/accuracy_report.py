@@ -96,7 +96,7 @@ def _output_interval(table: pd.DataFrame) -> list[dict]:
     rows = []
     for scene, g in table[table["sweep"] == "output_interval"].groupby("scene", sort=False):
         rows.append({"scene": scene, "step": f"{g['wall_peak_rel_error'].iloc[0]:.2g}",
-                     "sampled": ", ".join(f"{iv * 1e6:g} us: {e:.2g}" for iv, e in
+                     "sampled": ", ".join(f"{iv * 1e6:g} µs: {e:.2g}" for iv, e in
                                           zip(g["output_interval_s"],
                                               g["sampled_wall_peak_rel_error"], strict=True))})
     return rows
@@ -162,7 +162,7 @@ def _answers(table: pd.DataFrame, targets, converged: dict) -> list[str]:
         worst = rows.groupby("output_interval_s")["sampled_wall_peak_rel_error"].max()
         answers.append("The output interval does not change the wall peak over every step "
                        f"(error {step.max():.1g} at most here); the peak over the samples is "
-                       "off by up to " + ", ".join(f"{e:.1g} at {iv * 1e6:g} us" for iv, e in
+                       "off by up to " + ", ".join(f"{e:.1g} at {iv * 1e6:g} µs" for iv, e in
                                                     worst.items()) + ".")
     return [a[0].upper() + a[1:] for a in answers]
 
