@@ -3,6 +3,7 @@
 ``load`` validates the file against the closed schema inputs/schemas/scene.schema.json,
 then checks what a schema cannot (materials exist, bead numbers are in the chain, the
 output interval is a whole number of timesteps), and returns a frozen ``Scene``.
+``figure_scenes`` reads which scenes each figure across scenes shows (their ``figures`` key).
 Lengths in m, masses in kg, forces in N, times in s; bead 1 is the top bead.
 """
 
@@ -72,6 +73,7 @@ class Scene:
     added_force: AddedForceSpec | None
     sensors: dict[str, int]
     run: Run
+    figures: tuple[str, ...] = ()  # the figures across scenes it appears in (its figures key)
 
     @property
     def bead_count(self) -> int:
@@ -191,4 +193,16 @@ def load(path, materials_path=MATERIALS) -> Scene:
 
     return Scene(name=data["name"], description=data.get("description", ""), path=str(path),
                  bead_diameter=diameter, chain=chain, striker=striker, wall=wall,
-                 gravity=gravity, added_force=added, sensors=sensors, run=run)
+                 gravity=gravity, added_force=added, sensors=sensors, run=run,
+                 figures=tuple(data.get("figures", ())))
+
+
+def figure_scenes(files) -> dict[str, list[str]]:
+    """Each figure across scenes -> the scenes (file stems) of files whose ``figures`` key
+    lists it, in the order of files; a figure no file lists is absent. The pipeline's
+    summary_figures rule and analysis.paper.figures both take their scenes from here."""
+    chosen: dict[str, list[str]] = {}
+    for path in files:
+        for figure in load(path).figures:
+            chosen.setdefault(figure, []).append(Path(path).stem)
+    return chosen

@@ -67,6 +67,10 @@ def _fix_for(error: jsonschema.ValidationError) -> str:
         return f"give a value that satisfies '{error.validator}: {error.validator_value}'"
     if error.validator == "pattern":
         return f"use only characters matching {error.validator_value}"
+    if error.validator == "enum":
+        return f"use one of {', '.join(map(str, error.validator_value))}"
+    if error.validator == "uniqueItems":
+        return "give each item once"
     return f"see {error.validator} in the schema"
 
 

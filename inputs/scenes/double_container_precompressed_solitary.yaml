@@ -23,6 +23,8 @@ added_force: {beads: [1], force: 2.38}
 # bead 11 in the middle of the first PTFE section (beads 9-13); bead 22 in the middle of
 # the second (beads 20-24); bead 29, four beads above the wall, in the bottom steel.
 sensors: {top: 4, soft_1: 11, soft_2: 22, bottom: 29}
+# The figures across scenes that show this scene (analysis.paper.figures).
+figures: [wall_forces]
 # Timestep: `simulate --timestep auto --tolerance 1e-6` gives 1.28e-8 s (0.5 us / 39), the
 # accuracy study's error model checked on this scene by runs at half of it (the report's
 # accuracy section); 1.25e-8 s is the

@@ -21,6 +21,8 @@ gravity: 9.81
 # bead 11 in the middle of the first PTFE section (beads 9-13); bead 22 in the middle of
 # the second (beads 20-24); bead 29, four beads above the wall, in the bottom steel.
 sensors: {top: 4, soft_1: 11, soft_2: 22, bottom: 29}
+# The figures across scenes that show this scene (analysis.paper.figures).
+figures: [soft_energy]
 # Timestep: this scene is chaotic after its predictability horizon (the report gives it), and
 # its wall peak cannot be verified to 1e-6 by any timestep (`--timestep auto` reports it so);
 # the accuracy study measures its wall peak before the horizon to 8e-3 at 1e-8 s (and 1e-4 at

@@ -19,6 +19,8 @@ gravity: 9.81
 # bead 16 in the middle of the PTFE section (beads 12-21), where the pulse is trapped;
 # bead 29, four beads above the wall, in the bottom steel.
 sensors: {top: 4, soft: 16, bottom: 29}
+# The figures across scenes that show this scene (analysis.paper.figures).
+figures: [soft_energy]
 # Timestep: this scene is chaotic after its predictability horizon (the report gives it), and
 # its wall peak cannot be verified to 1e-6 by any timestep (`--timestep auto` reports it so);
 # the accuracy study's double_container_shock, a scene like it, has its wall peak before the

@@ -16,6 +16,8 @@ gravity: 9.81
 # Sensors: bead 4 in the top steel, where the solitary wave has formed (it spans ~5 beads);
 # bead 16 at mid-chain; bead 29, four beads above the wall, as in the experiments.
 sensors: {top: 4, middle: 16, bottom: 29}
+# The figures across scenes that show this scene (analysis.paper.figures).
+figures: [wall_forces]
 # Timestep: `simulate --timestep auto --tolerance 1e-6` gives 2.5e-8 s (0.5 us / 20), the
 # accuracy study's error model checked on this scene by runs at half of it (the report's
 # accuracy section).
