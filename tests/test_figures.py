@@ -1,10 +1,12 @@
-"""Figures: which scenes a figure across scenes shows (the scenes' own figures key)."""
+"""Figures: which scenes a figure across scenes shows (the scenes' own figures key), and the
+paper's wall peaks they are set beside."""
 
 import json
 
 import pytest
 
 from analysis.errors import InputError
+from analysis.paper import claims
 from analysis.paths import SCENES, SCHEMAS
 from analysis.setup import scenes
 from tests.helpers import scene_data, write_scene
@@ -46,3 +48,17 @@ def test_the_paper_scenes_show_the_papers_figures():
                         "single_container_solitary", "uniform_steel_solitary"],
         "soft_energy": ["double_container_shock", "double_container_solitary",
                         "single_container_shock", "single_container_solitary"]}
+
+
+def test_the_papers_wall_peaks_are_chained_from_its_ratio_claims():
+    # Products of the paper's decimal ratios: equal up to round-off (1e-12 relative).
+    numerical = claims.paper_wall_peaks("numerical")
+    assert numerical == pytest.approx({"uniform_steel_solitary": 1.0,
+                                       "single_container_solitary": 1 / 3.0,
+                                       "double_container_solitary": 1 / (3.0 * 3.4)}, rel=1e-12)
+    experimental = claims.paper_wall_peaks("experimental")
+    assert experimental == pytest.approx({"uniform_steel_solitary": 1.0,
+                                          "single_container_solitary": 1 / 5.0,
+                                          "double_container_solitary": 1 / (5.0 * 2.4)},
+                                         rel=1e-12)
+    assert claims.paper_number("~20 N") == 20.0 and claims.paper_number("") is None

@@ -10,6 +10,7 @@ Nothing here is tuned to the paper: a verdict is a fixed band around the paper's
 in memory.
 """
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -267,6 +268,34 @@ CLAIMS = (
           verdict=Direction(lambda v: abs(v[0] / v[1] - 1) < 0.10, "under 10 % change",
                             "gravity changes the wall peak by 10 % or more")),
 )
+
+
+# The claims that give one scene's wall peak over another's (the first scene's over the
+# second's), chained from the uniform chain: the paper's wall peaks relative to it.
+WALL_PEAK_RATIOS = ("uniform_over_single", "single_over_double")
+PAPER_KINDS = ("numerical", "experimental")
+
+
+def paper_number(text: str) -> float | None:
+    """The number in a paper value as a Claim writes it ("~20 N" -> 20.0, "3.4x" -> 3.4),
+    None where the paper gives none ("")."""
+    found = re.search(r"\d+(?:\.\d+)?", text)
+    return float(found[0]) if found else None
+
+
+def paper_wall_peaks(kind: str) -> dict[str, float]:
+    """The paper's wall peaks (kind: "numerical" or "experimental") relative to the uniform
+    chain's, scene -> fraction, from the ratios of WALL_PEAK_RATIOS; a scene whose ratio the
+    paper does not give (of that kind) is absent."""
+    by_key = {claim.key: claim for claim in CLAIMS}
+    peaks = {by_key[WALL_PEAK_RATIOS[0]].scenes[0]: 1.0}
+    for key in WALL_PEAK_RATIOS:
+        claim = by_key[key]
+        above, below = claim.scenes
+        ratio = paper_number(getattr(claim, f"paper_{kind}"))
+        if ratio is not None and above in peaks:
+            peaks[below] = peaks[above] / ratio
+    return peaks
 
 
 def measure(claim: Claim, runs: RunSource, engine: str) -> tuple[float, ...]:
