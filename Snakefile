@@ -15,8 +15,8 @@ from analysis.engines.trajectory import ENGINES
 from analysis.errors import InputError
 from analysis.measure.compare import PERTURBATION
 from analysis.paper.accuracy_figures import FIGURES as ACCURACY_FIGURE_NAMES
-from analysis.paper.figures import SUMMARY_FIGURES
 from analysis.pipeline.dependencies import module_files, step_files
+from analysis.setup.scenes import figure_scenes
 from analysis.setup.schema import load_validated, validate
 
 
@@ -64,15 +64,13 @@ try:
             f"unknown scene(s) {', '.join(MISSING)}",
             "use file stems of inputs/scenes/*.yaml",
         )
+    # Each figure across scenes -> the selected scenes whose files list it (their figures key).
+    FIGURE_SCENES = figure_scenes(paths.scene_file(s, "inputs/scenes") for s in SCENES)
 except InputError as error:
     sys.exit(f"error: {error}")
 
-# A figure across scenes is made when all the scenes it needs are selected.
-SUMMARY_PNGS = [
-    str(paths.summary_figure(R, name, "png"))
-    for name, needs in SUMMARY_FIGURES.items()
-    if set(needs) <= set(SCENES)
-]
+# A figure across scenes is made when a selected scene lists it.
+SUMMARY_PNGS = [str(paths.summary_figure(R, name, "png")) for name in FIGURE_SCENES]
 SCENE_PNGS = [
     str(paths.scene_figure(R, scene, name, "png"))
     for scene in SCENES
@@ -174,10 +172,14 @@ rule lammps_run:
 
 rule summary_figures:
     input:
-        signals=lambda w: [
-            paths.signals(R, scene, e)
-            for scene in SUMMARY_FIGURES[w.figure]
+        scenes=lambda w: [
+            paths.scene_file(s, "inputs/scenes") for s in FIGURE_SCENES[w.figure]
+        ],
+        runs=lambda w: [
+            path(R, scene, e)
+            for scene in FIGURE_SCENES[w.figure]
             for e in ENGINES
+            for path in (paths.signals, paths.trajectory)
         ],
         code=step_files("summary_figures"),
     output:
@@ -185,15 +187,16 @@ rule summary_figures:
         pdf=paths.summary_figure(R, "{figure}", "pdf"),
     params:
         out=subpath(output.png, parent=True),
+        scenes=lambda w: FIGURE_SCENES[w.figure],
     wildcard_constraints:
-        figure="|".join(SUMMARY_FIGURES),
+        figure="|".join(FIGURE_SCENES),
     log:
         paths.log(R, "summary_figures_{figure}"),
     conda:
         ENV
     shell:
-        "python -m analysis summary-figures {wildcards.figure} --results results"
-        " --out-dir {params.out} > {log} 2>&1"
+        "python -m analysis summary-figures {wildcards.figure} --scenes {params.scenes}"
+        " --results results --out-dir {params.out} > {log} 2>&1"
 
 
 rule accuracy_scene:

@@ -89,7 +89,7 @@ def _scene_figures(args):
 
 
 def _summary_figures(args):
-    steps.summary_figures(args.figure, args.results, args.out_dir, args.scenes_dir)
+    steps.summary_figures(args.figure, args.results, args.out_dir, args.scenes_dir, args.scenes)
 
 
 def _report(args):
@@ -199,6 +199,8 @@ def parser() -> argparse.ArgumentParser:
     summ.add_argument("--results", default="results")
     summ.add_argument("--out-dir", required=True)
     summ.add_argument("--scenes-dir", default=str(paths.SCENES))
+    summ.add_argument("--scenes", nargs="+", help="scene names (default: the scenes of "
+                      "--scenes-dir whose figures key lists the figure)")
     rep = command("report", _report, "claims table and cross-code report", scene=False)
     rep.add_argument("--results", default="results")
     rep.add_argument("--scenes", nargs="+", required=True)

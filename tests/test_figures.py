@@ -1,15 +1,23 @@
-"""Figures: which scenes a figure across scenes shows (the scenes' own figures key), and the
-paper's wall peaks they are set beside."""
+"""Figures: which scenes a figure across scenes shows (the scenes' own figures key), the
+paper's wall peaks they are set beside, and the stacks' offsets, scale bars and zoom."""
 
 import json
+from dataclasses import replace
 
+import numpy as np
 import pytest
 
+from analysis.engines import reference
 from analysis.errors import InputError
-from analysis.paper import claims
+from analysis.measure.runs import MemoryRuns
+from analysis.paper import claims, figures
 from analysis.paths import SCENES, SCHEMAS
 from analysis.setup import scenes
 from tests.helpers import scene_data, write_scene
+
+CONTAINER = [{"material": "steel316", "count": 2}, {"material": "ptfe", "count": 2},
+             {"material": "steel316", "count": 2}]
+WALL = {"wall": {"material": "steel316"}, "gravity": 9.81}
 
 
 def test_a_scene_lists_the_figures_across_scenes_it_appears_in(tmp_path):
@@ -30,7 +38,7 @@ def test_an_unknown_figure_is_one_line_naming_the_file_the_key_and_the_fix(tmp_p
 
 def test_the_schema_names_exactly_the_figures_the_code_draws():
     schema = json.loads((SCHEMAS / "scene.schema.json").read_text())
-    assert schema["properties"]["figures"]["items"]["enum"] == ["soft_energy", "wall_forces"]
+    assert schema["properties"]["figures"]["items"]["enum"] == sorted(figures.SUMMARY_FIGURES)
 
 
 def test_figure_scenes_are_the_files_that_list_each_figure_in_file_order(tmp_path):
@@ -62,3 +70,54 @@ def test_the_papers_wall_peaks_are_chained_from_its_ratio_claims():
                                           "double_container_solitary": 1 / (5.0 * 2.4)},
                                          rel=1e-12)
     assert claims.paper_number("~20 N") == 20.0 and claims.paper_number("") is None
+
+
+@pytest.mark.parametrize("rises,dips", [([7.5, 1.0, 2.2], [0.1, 0.1, 0.1]),
+                                        ([47.0, 18.6, 37.6], [0.0, 2.4, 0.0]),
+                                        ([0.3, 0.03], [0.0, 0.0])])
+def test_stack_offsets_are_round_keep_curves_apart_and_carry_a_round_scale_bar(rises, dips):
+    curves = [np.array([0.0, r, -d]) for r, d in zip(rises, dips, strict=True)]
+    bar, spacing = figures.stack_spacing(curves)
+    needed = max(rises[1:]) + max(dips[:-1])  # the top curve alone may rise past its gap
+    # 10 % headroom plus at most a third for rounding up to a whole number of round units
+    assert needed < spacing <= 1.1 * 4 / 3 * needed
+    digits = 1 - int(np.floor(np.log10(spacing)))
+    assert round(spacing, digits) == spacing  # two significant digits at most
+    assert figures.round_down(bar) == bar and spacing / 5 < bar <= spacing / 2
+
+
+def test_the_zoom_ends_at_the_horizon_or_when_the_signals_fall_quiet():
+    t = np.linspace(0.0, 10e-3, 10001)
+    busy = np.sin(t * 1e4)
+    quiet_after_2ms = np.where(t < 2e-3, busy, 0.0)
+    assert figures.zoom_end(t, [busy], horizon=2.5e-3) == 2.5e-3
+    # the last loud sample is within a sample (1 µs) of where the signal stops
+    assert figures.zoom_end(t, [quiet_after_2ms], horizon=None) == pytest.approx(2e-3, abs=2e-6)
+    assert figures.zoom_end(t, [quiet_after_2ms], horizon=4e-3) == pytest.approx(2e-3, abs=2e-6)
+    assert figures.zoom_end(t, [busy], horizon=None) is None  # busy to the end: no zoom
+    assert figures.zoom_end(t, [busy], horizon=9e-3) is None  # horizon near the end: no zoom
+
+
+def test_every_figure_draws_any_scenes_it_is_given(make_model, tmp_path):
+    """The figures take their scenes as data: two made-up containers, no paper values."""
+    runs = MemoryRuns()
+    for striker_mass in (0.47e-3, 63e-3):
+        model = make_model(chain=CONTAINER, sensors={"top": 1, "soft": 3}, **WALL,
+                           striker={"material": "al2o3", "mass": striker_mass, "velocity": 0.3})
+        traj = reference.simulate(model)
+        runs.add(model, traj)
+        runs.add(model, replace(traj, engine="lammps"))
+    names = list(runs.models)
+    made = [*figures.force_stack(runs, names[0], tmp_path / "forces", horizon=5e-5),
+            *figures.space_time(runs, names[0], tmp_path / "space_time"),
+            *figures.summary_figure(runs, "wall_forces", tmp_path / "wall_forces", names),
+            *figures.summary_figure(runs, "soft_energy", tmp_path / "soft_energy", names)]
+    assert len(made) == 6  # two scene PNGs, two summary figures in PNG and PDF
+    assert all(path.stat().st_size > 10_000 for path in made)
+
+
+def test_a_figure_no_scene_lists_is_a_one_line_error(tmp_path):
+    write_scene(tmp_path, scene_data())
+    with pytest.raises(InputError, match=r"figures: no scene file lists the figure wall_forces; "
+                                         r"fix: add wall_forces"):
+        figures.summary_figure(MemoryRuns(), "wall_forces", tmp_path / "x", scenes_dir=tmp_path)

@@ -171,6 +171,22 @@ def test_bad_pipeline_config_is_a_clear_error(tmp_path, config, words):
     assert not (work / "results").exists()
 
 
+def test_a_scene_with_an_unknown_figure_stops_the_plan_with_one_line(tmp_path):
+    work = _workspace(tmp_path, {"scenes": "all"}, {"tiny": {**TINY, "figures": ["wall_force"]}})
+    result = snakemake("-n", cwd=work, env={"PYTHONPATH": str(work)})
+    assert result.returncode != 0
+    assert ("error: inputs/scenes/tiny.yaml: figures[0]: 'wall_force' is not one of"
+            in result.stdout + result.stderr)
+    assert not (work / "results").exists()
+
+
+def test_a_scene_joins_a_figure_across_scenes_by_its_own_figures_key(tmp_path):
+    work = _workspace(tmp_path, {"scenes": "all"}, {"tiny": {**TINY, "figures": ["wall_forces"]}})
+    result = snakemake("-n", "--quiet", "rules", cwd=work, env={"PYTHONPATH": str(work)})
+    assert result.returncode == 0, result.stderr
+    assert _job_count(result.stdout + result.stderr, "summary_figures") == 1  # wall_forces
+
+
 def test_a_scene_file_with_a_bad_name_is_reported_and_the_others_still_plan(tmp_path):
     work = _workspace(tmp_path, {"scenes": "all"}, {"tiny": TINY})
     (work / "inputs/scenes/my scene.yaml").write_text(yaml.safe_dump({**TINY, "name": "my scene"}))

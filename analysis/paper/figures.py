@@ -1,6 +1,19 @@
 """Figures (matplotlib, PNG and PDF): force-time stacks in the style of the paper's figures
-1 and 2, space-time maps of the contact forces, soft-section energies, wall forces."""
+1 and 2, space-time maps of the contact forces, and the figures across scenes
+(SUMMARY_FIGURES: soft-section energies; wall forces beside the paper's wall peaks).
 
+A figure across scenes shows the scenes whose scene files list it in their ``figures`` key
+(analysis.setup.scenes.figure_scenes), so a new scene joins one by its own file.
+
+Stacks read as the paper's: each curve is a force above its static value, shifted by a round
+force per curve, with a scale bar in place of y ticks. Where both codes are drawn, LAMMPS is
+a line and the reference open markers every few samples: where the codes agree the markers
+sit on the line, where they part (a chaotic scene after its predictability horizon) the
+markers leave it.
+"""
+
+import math
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -9,60 +22,201 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import PowerNorm  # noqa: E402
+from matplotlib.legend import Legend  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
-from analysis.engines.trajectory import ENGINES  # noqa: E402
+from analysis import paths  # noqa: E402
+from analysis.errors import InputError  # noqa: E402
 from analysis.files import atomic_write  # noqa: E402
 from analysis.measure import metrics, observables  # noqa: E402
 from analysis.measure.runs import RunSource  # noqa: E402
+from analysis.paper.claims import PAPER_KINDS, paper_wall_peaks  # noqa: E402
+from analysis.setup.scenes import figure_scenes  # noqa: E402
 
-US = 1e6  # s -> us
-plt.rcParams.update({"font.size": 9, "axes.titlesize": 10, "figure.dpi": 150,
+US = 1e6  # s -> µs
+TIME_LABEL = "time (µs)"
+plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "figure.dpi": 150,
                      "savefig.bbox": "tight", "pdf.fonttype": 42})
-ENGINE_STYLE = {"lammps": {"color": "C0", "lw": 1.2, "label": "LAMMPS"},
-                "reference": {"color": "k", "lw": 0.7, "ls": "--", "label": "reference"}}
-
+# Where the two codes overlap: LAMMPS a wide pale band, the reference a thin black line drawn
+# over it (agreement: a line inside its band; disagreement: a band without its line).
+ENGINE_NAME = {"lammps": "LAMMPS", "reference": "reference"}
+ENGINE_STYLE = {"lammps": {"color": "C0", "lw": 2.6, "alpha": 0.5, "label": "LAMMPS (wide)"},
+                "reference": {"color": "k", "lw": 0.6, "label": "reference (thin line)"}}
+ROUND = (1.0, 2.0, 2.5, 5.0)  # the mantissas of a round force (offsets, scale bars)
+QUIET = 0.02       # a stack is quiet once every curve stays within 2 % of its largest force
+ZOOM_BELOW = 0.6   # a stack gets a zoomed panel when its signal ends before 60 % of the run
+PAPER_STYLE = {"numerical": {"color": "C1"}, "experimental": {"color": "C2"}}
 
 SCENE_FORMATS = ("png",)  # a scene's own figures: PNG only (a PDF of 10^5 points costs 0.4 s)
 
 
 def save(fig, base: Path, formats=("png", "pdf")) -> list[Path]:
     """Write base.<format> for each format; return the paths."""
-    paths = [Path(f"{base}.{ext}") for ext in formats]
-    for path in paths:
+    written = [Path(f"{base}.{ext}") for ext in formats]
+    for path in written:
         atomic_write(path, lambda p, fmt=path.suffix[1:]: fig.savefig(p, format=fmt))
     plt.close(fig)
-    return paths
+    return written
+
+
+# ---- shared pieces ------------------------------------------------------------------------
+
+def round_down(value: float) -> float:
+    """The largest round number (1, 2, 2.5 or 5 times a power of ten) at or below value > 0."""
+    power = 10.0 ** math.floor(math.log10(value) + 1e-12)
+    return max(m * power for m in ROUND if m * power <= value * (1 + 1e-12))
+
+
+def scene_label(name: str) -> str:
+    return name.replace("_", " ")
+
+
+def short_labels(names: list[str]) -> list[str]:
+    """Scene labels without the words all of them end with ("_solitary"), when there are
+    several."""
+    words = [name.split("_") for name in names]
+    tail = 0
+    while len(names) > 1 and all(len(w) > tail + 1 for w in words) and \
+            len({tuple(w[len(w) - tail - 1:]) for w in words}) == 1:
+        tail += 1
+    return [" ".join(w[:len(w) - tail]) for w in words]
+
+
+def striker_text(model) -> str:
+    return f"{model.scene.striker.mass * 1e3:g} g striker"
+
+
+def plot_engines(ax, time_s: np.ndarray, series: dict[str, np.ndarray], offset: float = 0.0,
+                 color: str | None = None, label: str | None = None) -> None:
+    """Both engines' series (engine -> values at time_s) on ax, time in µs, in ENGINE_STYLE;
+    color (LAMMPS' band) and label name a scene among several."""
+    for engine, style in ENGINE_STYLE.items():
+        ax.plot(time_s * US, series[engine] + offset,
+                **{**style, **({"color": color} if color and engine == "lammps" else {}),
+                   "label": label if engine == "lammps" else None})
+
+
+def heading(fig, title: str) -> None:
+    """The figure's title at the top left, and at the top right which style is which code."""
+    fig.suptitle(title, x=0.02, y=1.0, ha="left", va="bottom")
+    handles = [Line2D([], [], **style) for style in ENGINE_STYLE.values()]
+    fig.add_artist(Legend(fig, handles, [h.get_label() for h in handles], fontsize=7, ncol=2,
+                          frameon=False, loc="lower right", bbox_to_anchor=(0.98, 0.995)))
+
+
+def scale_bar(ax, length: float) -> None:
+    """A vertical force bar of length (N) just right of ax, from the bottom baseline up."""
+    x = 1.02
+    ax.plot([x, x], [0.0, length], color="k", lw=1.5, transform=ax.get_yaxis_transform(),
+            clip_on=False, solid_capstyle="butt")
+    ax.text(x + 0.012, length / 2, f"{length:g} N", transform=ax.get_yaxis_transform(),
+            va="center", ha="left", fontsize=8)
+
+
+# ---- one scene ----------------------------------------------------------------------------
+
+def stack_columns(model) -> list[tuple[str, str]]:
+    """(signal column, label) of every sensor from the top down, then the wall."""
+    columns = [(f"{name}_N", f"{name}\nbead {bead}, {model.material[bead]}")
+               for name, bead in sorted(model.scene.sensors.items(), key=lambda kv: kv[1])]
+    return [*columns, ("wall_N", "wall")]
+
+
+def stack_spacing(curves: list[np.ndarray]) -> tuple[float, float]:
+    """(scale bar, spacing) of a stack (curves from the top down), in N. The spacing between
+    neighbouring baselines is at least 10 % above the largest rise of a curve below the top
+    one plus the deepest dip of a curve above the bottom one, so no two curves cross (the top
+    one may rise as far as it likes), rounded up to a whole number of the round number below
+    a third of it; the scale bar is the round number below half the spacing."""
+    below = curves[1:] or curves
+    above = curves[:-1] or curves
+    rise = max(float(c.max()) for c in below)
+    dip = max(max(-float(c.min()), 0.0) for c in above)
+    need = 1.1 * max(rise + dip, 1e-12)
+    unit = round_down(need / 3)
+    spacing = math.ceil(need / unit * (1 - 1e-12)) * unit
+    return round_down(spacing / 2), spacing
+
+
+def zoom_end(time_s: np.ndarray, curves: list[np.ndarray], horizon: float | None) -> float | None:
+    """Where a stack's zoomed panel ends (s): at the predictability horizon, or where every
+    curve falls QUIET for good if that is earlier; None if that is past ZOOM_BELOW of the run
+    (the whole run is then the view worth reading)."""
+    level = QUIET * max(float(np.abs(c).max()) for c in curves)
+    loud = np.flatnonzero((np.abs(np.vstack(curves)) > level).any(axis=0))
+    end = float(time_s[loud[-1]]) if loud.size else float(time_s[-1])
+    if horizon is not None:
+        end = min(end, horizon)
+    return end if 0.0 < end < ZOOM_BELOW * time_s[-1] else None
+
+
+def draw_stack(ax, time_s, curves: dict[str, list[np.ndarray]], spacing: float,
+               end: float) -> None:
+    """Every curve (engine -> curves from the top down) up to time end (s), offset by spacing."""
+    shown = time_s <= end * (1 + 1e-9)
+    count = len(next(iter(curves.values())))
+    for i in range(count):
+        offset = (count - 1 - i) * spacing
+        plot_engines(ax, time_s[shown], {e: c[i][shown] for e, c in curves.items()}, offset)
+    ax.set_xlim(0, end * US)
+    ax.set_xlabel(TIME_LABEL)
+    ax.set_yticks([])
+    for side in ("left", "right", "top"):
+        ax.spines[side].set_visible(False)
+
+
+def label_curves(ax, labels: list[str], spacing: float, ylabel: str) -> None:
+    """Each curve's name left of ax at its baseline (in place of y ticks), and the y label
+    left of the names."""
+    texts = [ax.text(-0.015, (len(labels) - 1 - i) * spacing, label,
+                     transform=ax.get_yaxis_transform(), ha="right", va="bottom", fontsize=8,
+                     linespacing=1.1) for i, label in enumerate(labels)]
+    renderer = ax.figure.canvas.get_renderer()
+    widest = max(t.get_window_extent(renderer).width for t in texts)
+    ax.set_ylabel(ylabel)
+    ax.yaxis.set_label_coords(-0.03 - widest / ax.get_window_extent(renderer).width, 0.5)
 
 
 def force_stack(results: RunSource, scene: str, base: Path, horizon: float | None = None):
-    """Dynamic force at every sensor (top to bottom) and at the wall, stacked with an offset,
-    both codes overlaid; a chaotic scene's predictability horizon (s) is marked."""
+    """Dynamic force at every sensor (top to bottom) and at the wall, stacked, both codes;
+    a chaotic scene's predictability horizon (s) is marked, and the part before it (or before
+    the signals fall quiet) gets a zoomed panel."""
     model = results.model(scene)
-    columns = [(f"{name}_N", f"{name} (bead {bead}, {model.material[bead]})")
-               for name, bead in sorted(model.scene.sensors.items(), key=lambda kv: kv[1])]
-    columns.append(("wall_N", "wall"))
-    # LAMMPS first, so the thin dashed reference is drawn over it and both stay visible.
-    tables = {e: results.signals(scene, e) for e in reversed(ENGINES)}
-    span = max(metrics.dynamic(tables["reference"][c].to_numpy()).max() for c, _ in columns)
-    step = 1.1 * span
-    fig, ax = plt.subplots(figsize=(6.5, 1.2 + 1.0 * len(columns)))
-    for i, (column, label) in enumerate(columns):
-        offset = (len(columns) - 1 - i) * step
-        for engine, table in tables.items():
-            ax.plot(table["time_s"] * US, metrics.dynamic(table[column].to_numpy()) + offset,
-                    **{**ENGINE_STYLE[engine], "label": ENGINE_STYLE[engine]["label"] if i == 0
-                       else None})
-        ax.text(1.01, offset, label, transform=ax.get_yaxis_transform(), va="bottom", fontsize=8)
-    if horizon is not None:
-        ax.axvline(horizon * US, color="C3", lw=0.8, ls=":")
-        ax.text(horizon * US, 1.0, " predictability horizon", color="C3", fontsize=7,
-                transform=ax.get_xaxis_transform(), va="top")
-    ax.set_xlabel("time (us)")
-    ax.set_ylabel(f"force above static (N), curves offset by {step:.3g} N")
-    ax.set_title(f"{scene}: sensor and wall forces")
-    ax.legend(loc="upper right", fontsize=8)
-    ax.set_xlim(0, tables["reference"]["time_s"].iloc[-1] * US)
+    columns = stack_columns(model)
+    tables = {e: results.signals(scene, e) for e in ENGINE_STYLE}
+    time_s = tables["reference"]["time_s"].to_numpy()
+    curves = {e: [metrics.dynamic(t[c].to_numpy()) for c, _ in columns] for e, t in tables.items()}
+    bar, spacing = stack_spacing(curves["reference"])
+    zoom = zoom_end(time_s, curves["reference"], horizon)
+    ends = [float(time_s[-1])] + ([zoom] if zoom else [])
+    fig, axes = plt.subplots(1, len(ends), sharey=True, squeeze=False,
+                             figsize=(4.2 + 3.6 * len(ends), 1.2 + 0.9 * len(columns)),
+                             gridspec_kw={"wspace": 0.22})
+    for ax, end in zip(axes[0], ends, strict=True):
+        draw_stack(ax, time_s, curves, spacing, end)
+        scale_bar(ax, bar)
+    label_curves(axes[0, 0], [label for _, label in columns], spacing,
+                 f"force above static (N), baselines {spacing:g} N apart")
+    mark_zoom(axes[0], horizon, zoom)
+    heading(fig, f"{scene_label(scene)}: sensor and wall forces ({striker_text(model)})")
     return save(fig, base, SCENE_FORMATS)
+
+
+def mark_zoom(axes, horizon: float | None, zoom: float | None) -> None:
+    """On the whole run (axes[0]): the predictability horizon (s) and the zoomed span, said in
+    its title; the zoomed panel (axes[1]) says what it holds."""
+    full, notes = axes[0], []
+    if horizon is not None:
+        full.axvline(horizon * US, color="C3", lw=0.9, ls=":")
+        notes.append(f"red dotted: the predictability horizon, {horizon * 1e3:.2f} ms")
+    if zoom:
+        full.axvspan(0, zoom * US, color="0.92", zorder=0)
+        notes.append("shaded: zoomed at right")
+        axes[1].set_title("before the predictability horizon" if zoom == horizon else
+                          f"until the signals fall quiet\n(for good under {QUIET:.0%} of the "
+                          "largest force)", loc="left")
+    if notes:
+        full.set_title("the whole run\n" + "; ".join(notes), loc="left")
 
 
 def space_time(results: RunSource, scene: str, base: Path, engine: str = "lammps"):
@@ -78,56 +232,148 @@ def space_time(results: RunSource, scene: str, base: Path, engine: str = "lammps
     for span in model.sections[1:]:
         ax.axhline(span.first_bead - 1, color="c", lw=0.6, ls=":")
     fig.colorbar(image, ax=ax, label="contact force above static (N)")
-    ax.set_xlabel("time (us)")
+    ax.set_xlabel(TIME_LABEL)
     ax.set_ylabel("contact (0 = striker / bead 1)")
-    ax.set_title(f"{scene}: contact forces along the chain ({engine})")
+    ax.set_title(f"{scene_label(scene)}: contact forces along the chain ({ENGINE_NAME[engine]}; "
+                 "dotted: section interfaces)")
     return save(fig, base, SCENE_FORMATS)
 
 
-SOFT_ENERGY_SCENES = ["single_container_solitary", "double_container_solitary",
-                      "single_container_shock", "double_container_shock"]
-WALL_SCENES = ["uniform_steel_solitary", "single_container_solitary", "double_container_solitary",
-               "double_container_precompressed_solitary"]
-# The figures across scenes, and the scenes each needs (the pipeline makes a figure only when
-# all its scenes are selected).
-SUMMARY_FIGURES = {"soft_energy": SOFT_ENERGY_SCENES, "wall_forces": WALL_SCENES}
+# ---- across scenes ------------------------------------------------------------------------
+
+def summary_figure(results: RunSource, name: str, base: Path, scenes: list[str] | None = None,
+                   scenes_dir=paths.SCENES):
+    """The figure across scenes of that name (a key of SUMMARY_FIGURES) of the given scenes,
+    by default every scene file of scenes_dir whose figures key lists it."""
+    if name not in SUMMARY_FIGURES:
+        raise InputError("summary-figures", "figure", f"unknown figure '{name}'",
+                         f"use one of {', '.join(SUMMARY_FIGURES)}")
+    if scenes is None:
+        scenes = figure_scenes(sorted(Path(scenes_dir).glob("*.yaml"))).get(name, [])
+    if not scenes:
+        raise InputError(scenes_dir, "figures", f"no scene file lists the figure {name}",
+                         f"add {name} to the figures key of the scenes it should show")
+    return SUMMARY_FIGURES[name](results, list(scenes), base)
 
 
-def summary_figure(results: RunSource, name: str, base: Path):
-    """The figure across scenes of that name (a key of SUMMARY_FIGURES)."""
-    return {"soft_energy": soft_energy, "wall_forces": wall_forces}[name](results, base)
+def arrangement(scene) -> tuple:
+    """What a scene is apart from its striker and run: scenes alike in it share a colour."""
+    return scene.chain, scene.wall, scene.gravity, scene.added_force
 
 
-def soft_energy(results: RunSource, base: Path):
-    """Energy held in the PTFE sections as a fraction of the striker's energy."""
-    fig, axes = plt.subplots(1, 2, figsize=(7.5, 3.0), sharey=True)
-    for scene in SOFT_ENERGY_SCENES:
-        ax = axes[0 if scene.endswith("solitary") else 1]
-        for engine in reversed(ENGINES):
-            t = results.signals(scene, engine)["time_s"] * US
-            style = ENGINE_STYLE[engine]
-            ax.plot(t, observables.soft_energy_fraction(results.model(scene), results.signals(scene, engine)),
-                    color="C1" if scene.startswith("double") else "C2", lw=style["lw"],
-                    ls=style.get("ls", "-"),
-                    label=f"{scene.split('_')[0]} ({style['label']})")
-    for ax, title in zip(axes, ["solitary (0.47 g)", "shock (63 g)"], strict=True):
-        ax.set_title(title)
-        ax.set_xlabel("time (us)")
-        ax.legend(fontsize=7)
-    axes[0].set_ylabel("energy in PTFE / striker energy")
+def soft_energy(results: RunSource, scenes: list[str], base: Path):
+    """Energy held in the PTFE sections as a fraction of the striker's energy, one panel per
+    striker, one colour per chain."""
+    models = {s: results.model(s) for s in scenes}
+    strikers = sorted({m.scene.striker.mass for m in models.values()})
+    colours = {}
+    for model in models.values():
+        colours.setdefault(arrangement(model.scene), f"C{len(colours) + 1}")
+    fig, axes = plt.subplots(1, len(strikers), figsize=(0.6 + 3.8 * len(strikers), 3.2),
+                             sharey=True, squeeze=False)
+    for ax, mass in zip(axes[0], strikers, strict=True):
+        for scene in (s for s in scenes if models[s].scene.striker.mass == mass):
+            time_s = results.signals(scene, "reference")["time_s"].to_numpy()
+            plot_engines(ax, time_s, {e: observables.soft_energy_fraction(
+                models[scene], results.signals(scene, e)) for e in ENGINE_STYLE},
+                color=colours[arrangement(models[scene].scene)], label=scene_label(scene))
+        ax.set_title(f"{mass * 1e3:g} g striker")
+        ax.set_xlabel(TIME_LABEL)
+        ax.margins(x=0)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[0, 0].set_ylabel("energy in the PTFE / striker's energy")
+    heading(fig, "Energy held in the PTFE sections")
     return save(fig, base)
 
 
-def wall_forces(results: RunSource, base: Path, engine: str = "lammps"):
-    """Dynamic wall force of the uniform, single, double and precompressed double chains."""
-    fig, ax = plt.subplots(figsize=(6.5, 3.2))
-    for i, scene in enumerate(WALL_SCENES):
-        table = results.signals(scene, engine)
-        ax.plot(table["time_s"] * US, metrics.dynamic(table["wall_N"].to_numpy()),
-                color=f"C{i}", lw=1.0, label=scene.removesuffix("_solitary"))
-    ax.set_xlabel("time (us)")
-    ax.set_ylabel("wall force above static (N)")
-    ax.set_yscale("symlog", linthresh=1.0)
-    ax.set_title(f"Wall force, solitary loading ({engine})")
-    ax.legend(fontsize=8)
+def wall_peaks(results: RunSource, scenes: list[str]) -> dict[str, dict[str, tuple]]:
+    """scene -> engine -> (wall peak over every step (N), its time (s))."""
+    return {s: {e: observables.step_wall_peak(results.trajectory(s, e)) for e in ENGINE_STYLE}
+            for s in scenes}
+
+
+def wall_forces(results: RunSource, scenes: list[str], base: Path):
+    """Wall force of each scene on a shared time axis (strongest wall peak on top), beside a
+    bar chart of the wall peaks (over every step) and the paper's."""
+    peaks = wall_peaks(results, scenes)
+    order = sorted(scenes, key=lambda s: -peaks[s]["lammps"][0])
+    labels = dict(zip(order, short_labels(order), strict=True))
+    height = 1.0 + 1.35 * len(order)  # inches
+    fig = plt.figure(figsize=(10.0, height))
+    grid = fig.add_gridspec(len(order), 2, width_ratios=(2.1, 1.0), wspace=0.42, hspace=0.12,
+                            top=1.0 - 0.4 / height)  # 0.4 in for the panel titles
+    first = None
+    for i, scene in enumerate(order):
+        ax = fig.add_subplot(grid[i, 0], sharex=first)
+        first = first or ax
+        wall_panel(results, scene, peaks[scene]["lammps"], labels[scene], ax)
+        ax.tick_params(labelbottom=i == len(order) - 1)
+    first.margins(x=0)
+    ax.set_xlabel(TIME_LABEL)
+    fig.supylabel("wall force above static (N)", x=0.06, fontsize=9)
+    wall_peak_bars(fig.add_subplot(grid[:, 1]), order, peaks, labels)
+    strikers = {striker_text(results.model(s)) for s in order}
+    heading(fig, f"Wall force{', ' + strikers.pop() if len(strikers) == 1 else ''}: each chain, "
+            "and its wall peak beside the paper's")
     return save(fig, base)
+
+
+def wall_panel(results: RunSource, scene: str, peak: tuple[float, float], label: str, ax) -> None:
+    """One scene's wall force, its peak over every step marked."""
+    table = {e: results.signals(scene, e) for e in ENGINE_STYLE}
+    plot_engines(ax, table["reference"]["time_s"].to_numpy(),
+                 {e: metrics.dynamic(t["wall_N"].to_numpy()) for e, t in table.items()})
+    force, when = peak
+    ax.plot(when * US, force, "v", color="C3", ms=5, zorder=5)
+    ax.annotate(f"peak {force:.2f} N", (when * US, force), xytext=(5, 2),
+                textcoords="offset points", fontsize=7, color="C3")
+    ax.set_ylim(top=1.3 * force)
+    ax.text(0.99, 0.93, label, transform=ax.transAxes, ha="right", va="top", fontsize=8,
+            weight="bold")
+    ax.tick_params(labelsize=7)
+
+
+def peak_series(scenes: list[str], peaks: dict) -> list[tuple[str, list[float], dict]]:
+    """(name, wall peaks relative to the first scene's, bar style) of both codes and of the
+    paper's numerical and experimental values (analysis.paper.claims.paper_wall_peaks; NaN
+    where the paper gives none)."""
+    top = scenes[0]
+    series = [(ENGINE_NAME[e],
+               [peaks[s][e][0] / peaks[top][e][0] for s in scenes],
+               {"color": ENGINE_STYLE[e]["color"], "alpha": 0.8 if e == "lammps" else 0.45})
+              for e in ENGINE_STYLE]
+    for kind in PAPER_KINDS:
+        paper = paper_wall_peaks(kind)
+        series.append((f"paper, {kind}", [paper[s] / paper[top] if {s, top} <= set(paper)
+                                          else math.nan for s in scenes], PAPER_STYLE[kind]))
+    return series
+
+
+def wall_peak_bars(ax, scenes: list[str], peaks: dict, labels: dict[str, str]) -> None:
+    """Horizontal bars, the scenes from the top down: wall peaks relative to the first scene's
+    (the strongest), both codes beside the paper's; each bar but the reference's (LAMMPS' to
+    1e-6) labelled with its factor below the first."""
+    series = peak_series(scenes, peaks)
+    height = 0.8 / len(series)
+    y = np.arange(len(scenes))
+    for j, (name, values, style) in enumerate(series):
+        ys = y + (j - (len(series) - 1) / 2) * height
+        ax.barh(ys, values, height, label=name, **style)
+        for i, (yj, v) in enumerate(zip(ys, values, strict=True)):
+            if i > 0 and name != "reference" and not math.isnan(v):
+                ax.text(v, yj, f" 1/{1 / v:.1f}", va="center", fontsize=6.5, color="0.3")
+    for i in range(len(scenes)):
+        if all(math.isnan(values[i]) for _, values, _ in series[2:]):
+            ax.text(0.0, y[i] + height, " no value in the paper", va="center", fontsize=6.5,
+                    color="0.3")
+    ax.set_yticks(y, [textwrap.fill(labels[s], 14, break_long_words=False) for s in scenes],
+                  fontsize=8)
+    ax.set_ylim(len(scenes) - 0.5, -0.5)  # the first scene on top, room for every bar
+    ax.set_xlim(0, 1.15)
+    ax.set_xlabel(f"wall peak relative to {labels[scenes[0]]}\n"
+                  f"({peaks[scenes[0]]['lammps'][0]:.2f} N in LAMMPS)")
+    ax.set_title("Wall peak (over every step) beside the paper's", loc="left")
+    ax.legend(fontsize=7, loc="lower right")
+
+
+SUMMARY_FIGURES = {"soft_energy": soft_energy, "wall_forces": wall_forces}

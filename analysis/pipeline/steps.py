@@ -455,11 +455,13 @@ def scene_figures(scene_path, results, out_dir, comparison=None) -> None:
     figures.space_time(runs, name, Path(out_dir) / "space_time")
 
 
-def summary_figures(name, results, out_dir, scenes_dir=paths.SCENES) -> None:
-    """One figure across scenes (a key of analysis.paper.figures.SUMMARY_FIGURES)."""
+def summary_figures(name, results, out_dir, scenes_dir=paths.SCENES, scene_names=None) -> None:
+    """One figure across scenes (a key of analysis.paper.figures.SUMMARY_FIGURES) of the given
+    scenes, by default those of scenes_dir whose figures key lists it."""
     from analysis.paper import figures
     from analysis.pipeline.results import Results
-    figures.summary_figure(Results(results, scenes_dir=scenes_dir), name, Path(out_dir) / name)
+    figures.summary_figure(Results(results, scenes_dir=scenes_dir), name, Path(out_dir) / name,
+                           scene_names, scenes_dir)
 
 
 def report(results, scene_names, figure_paths, out, scenes_dir=paths.SCENES) -> None:
