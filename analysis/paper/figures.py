@@ -24,6 +24,7 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import PowerNorm  # noqa: E402
 from matplotlib.legend import Legend  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.transforms import offset_copy  # noqa: E402
 
 from analysis import paths  # noqa: E402
 from analysis.errors import InputError  # noqa: E402
@@ -97,11 +98,13 @@ def plot_engines(ax, time_s: np.ndarray, series: dict[str, np.ndarray], offset: 
 
 
 def heading(fig, title: str) -> None:
-    """The figure's title at the top left, and at the top right which style is which code."""
-    fig.suptitle(title, x=0.02, y=1.0, ha="left", va="bottom")
+    """The figure's title at the top left, and on a row of its own under it, at the right,
+    which style is which code."""
     handles = [Line2D([], [], **style) for style in ENGINE_STYLE.values()]
     fig.add_artist(Legend(fig, handles, [h.get_label() for h in handles], fontsize=7, ncol=2,
-                          frameon=False, loc="lower right", bbox_to_anchor=(0.98, 0.995)))
+                          frameon=False, loc="lower right", bbox_to_anchor=(0.98, 1.0)))
+    fig.text(0.02, 1.0, title, ha="left", va="bottom", fontsize="large",
+             transform=offset_copy(fig.transFigure, fig=fig, y=16, units="points"))
 
 
 def scale_bar(ax, length: float) -> None:
