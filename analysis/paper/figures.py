@@ -104,7 +104,7 @@ def heading(fig, title: str) -> None:
     fig.add_artist(Legend(fig, handles, [h.get_label() for h in handles], fontsize=7, ncol=2,
                           frameon=False, loc="lower right", bbox_to_anchor=(0.98, 1.0)))
     fig.text(0.02, 1.0, title, ha="left", va="bottom", fontsize="large",
-             transform=offset_copy(fig.transFigure, fig=fig, y=16, units="points"))
+             transform=offset_copy(fig.transFigure, fig=fig, y=24, units="points"))
 
 
 def scale_bar(ax, length: float) -> None:
