@@ -94,7 +94,7 @@ def _scene_figures(args):
 
 
 def _summary_figures(args):
-    steps.summary_figures(args.figure, args.results, args.out_dir, args.scenes_dir)
+    steps.summary_figures(args.figure, args.results, args.out_dir, args.scenes_dir, args.scenes)
 
 
 def _claims_timestep(args):
@@ -286,6 +286,9 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                       help="folder for the figure (PNG and PDF)")
     summ.add_argument("--scenes-dir", default=str(paths.SCENES), metavar="DIR",
                       help="folder of the scene files")
+    summ.add_argument("--scenes", nargs="+", metavar="NAME",
+                      help="scene names (default: the scenes of --scenes-dir whose figures key "
+                           "lists the figure)")
     rep = command("report", _report, "claims table and cross-code report", scene=False)
     rep.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
     rep.add_argument("--scenes", nargs="+", required=True, metavar="NAME",
