@@ -282,6 +282,36 @@ rule accuracy:
         " --results results --costs {input.costs} --out-dir {params.out} > {log} 2>&1"
 
 
+rule ensembles:
+    # The chaotic scenes (their comparison says so) and the other scenes of the claims that
+    # use them, as ensembles of perturbed realisations in both engines (inputs/studies/
+    # ensembles.yaml); those claims are decided on the ensembles.
+    input:
+        comparisons=[paths.comparison(R, s) for s in SCENES],
+        scenes=[SCENE.format(scene=s) for s in SCENES],
+        config=str(paths.ENSEMBLE_STUDY.relative_to(paths.REPO)),
+        code=step_files("ensembles"),
+    output:
+        record=paths.ensembles_file(R, "ensembles.json"),
+        bands=report(
+            paths.ensembles_file(R, "bands.png"),
+            caption=caption("ensemble_bands"),
+            category="Ensembles",
+        ),
+        pdf=paths.ensembles_file(R, "bands.pdf"),
+    params:
+        scenes=SCENES,
+        out=subpath(output.record, parent=True),
+    threads: 2
+    log:
+        paths.log(R, "ensembles"),
+    conda:
+        ENV
+    shell:
+        "python -m analysis ensembles --results results --scenes {params.scenes}"
+        " --config {input.config} --out-dir {params.out} > {log} 2>&1"
+
+
 rule claims_timestep:
     # Every claim on reference runs at its scenes' timesteps and at half of them: the
     # timestep error each claim carries (the two engines share it at the same timestep).
@@ -303,6 +333,8 @@ rule claims_timestep:
 rule report:
     input:
         claims_timestep=paths.claims_timestep(R),
+        ensembles=paths.ensembles_file(R, "ensembles.json"),
+        ensemble_bands=paths.ensembles_file(R, "bands.png"),
         accuracy=list(ACCURACY_OUT.values()),
         accuracy_figures=ACCURACY_PNGS,
         comparisons=[paths.comparison(R, scene) for scene in SCENES],

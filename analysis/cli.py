@@ -97,6 +97,10 @@ def _summary_figures(args):
     steps.summary_figures(args.figure, args.results, args.out_dir, args.scenes_dir, args.scenes)
 
 
+def _ensembles(args):
+    steps.ensembles(args.results, args.scenes, args.config, args.out_dir)
+
+
 def _claims_timestep(args):
     steps.claims_timestep(args.scenes, args.out)
 
@@ -299,6 +303,16 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                      help="report (Markdown); claims.json and report.rst are written beside it")
     rep.add_argument("--scenes-dir", default=str(paths.SCENES), metavar="DIR",
                      help="folder of the scene files")
+    ens = command("ensembles", _ensembles, "the chaotic scenes as ensembles of perturbed "
+                  "realisations in both engines, and the claims that use them decided on the "
+                  "ensembles", scene=False)
+    ens.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
+    ens.add_argument("--scenes", nargs="+", required=True, metavar="NAME",
+                     help="scene names (file stems): those whose comparison says chaotic are run")
+    ens.add_argument("--config", default=str(paths.ENSEMBLE_STUDY), metavar="FILE",
+                     help="the ensembles' configuration (YAML)")
+    ens.add_argument("--out-dir", required=True, metavar="DIR",
+                     help="folder for ensembles.json and the bands figure")
     ct = command("claims-timestep", _claims_timestep, "every claim at its scenes' timesteps and "
                  "at half of them (reference): how much each owes to the timestep", scene=False)
     ct.add_argument("--scenes", nargs="+", required=True, metavar="NAME",

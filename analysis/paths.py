@@ -17,6 +17,7 @@ Outputs go under a results root (``results/`` in the pipeline), laid out as
     <root>/accuracy/scenes/<scene>.csv, <scene>.json   (the accuracy study, per scene)
     <root>/accuracy/accuracy.csv, converged.json, error_model.json, study.json, cost_vs_n.csv,
                     claims_timestep.json,
+    <root>/ensembles/ensembles.json, bands.png|.pdf  (the chaotic scenes' ensembles)
                     <figure>.png|.pdf
 
 A *run* is one engine's integration of a scene: ``reference``, ``lammps``, or
@@ -45,6 +46,7 @@ SCENES = INPUTS / "scenes"
 TEMPLATES = DATA / "templates"
 STUDIES = INPUTS / "studies"
 ACCURACY_STUDY = STUDIES / "accuracy.yaml"
+ENSEMBLE_STUDY = STUDIES / "ensembles.yaml"
 # The error model simulate --timestep auto uses: the accuracy study's fit, kept in the
 # repository (the study writes a fresh one to <root>/accuracy/error_model.json).
 ERROR_MODEL = STUDIES / "error_model.json"
@@ -141,6 +143,11 @@ def claims(root) -> Path:
 def claims_timestep(root) -> Path:
     """The claims at their scenes' timesteps and at half of them (analysis.paper.claims_timestep)."""
     return accuracy_dir(root) / "claims_timestep.json"
+
+
+def ensembles_file(root, name: str) -> Path:
+    """A file of the ensembles (analysis.paper.ensembles): ensembles.json, bands.png|.pdf."""
+    return Path(root) / "ensembles" / name
 
 
 CAPTIONS = TEMPLATES / "captions"

@@ -75,6 +75,9 @@ def _workspace(tmp_path, pipeline_config, scenes):
     shutil.copy(REPO / "inputs/studies/error_model.json", tmp_path / "inputs/studies")
     study = {**STUDY, "scenes": sorted(scenes), **TINY_STUDY}  # the given scenes only
     (tmp_path / "inputs/studies/accuracy.yaml").write_text(yaml.safe_dump(study))
+    ensembles = {**yaml.safe_load((REPO / "inputs/studies/ensembles.yaml").read_text()),
+                 "realisations": 4, "lammps_realisations": 2}  # seconds, not minutes
+    (tmp_path / "inputs/studies/ensembles.yaml").write_text(yaml.safe_dump(ensembles))
     (tmp_path / "inputs/pipeline.yaml").write_text(yaml.safe_dump(pipeline_config))
     for name, data in scenes.items():
         (tmp_path / f"inputs/scenes/{name}.yaml").write_text(yaml.safe_dump(data))

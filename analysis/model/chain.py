@@ -125,12 +125,17 @@ def _effects(scene: Scene, bottom) -> tuple[Effect, ...]:
     return tuple(effects)
 
 
-def build(scene: Scene) -> ChainModel:
+def build(scene: Scene, bead_mass_factors: np.ndarray | None = None) -> ChainModel:
+    """The model of a scene; bead_mass_factors (one per bead, top to bottom) scale the beads'
+    masses, e.g. within their manufacturing tolerance (an ensemble's realisation): the rest
+    state is then that of the scaled masses."""
     beads = [s for s in scene.chain for _ in range(s.count)]
     bead_radius = scene.bead_diameter / 2.0
     striker = scene.striker
     materials = [striker.material] + [s.material for s in beads]
     mass = np.array([striker.mass] + [s.mass for s in beads], dtype=float)
+    if bead_mass_factors is not None:
+        mass[1:] *= np.asarray(bead_mass_factors, dtype=float)
     radius = np.full(mass.size, bead_radius)
     if striker.tip_radius is not None:
         radius[0] = striker.tip_radius

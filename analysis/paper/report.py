@@ -12,6 +12,8 @@ from analysis.paper import accuracy_report, claims, claims_timestep
 from analysis.paper.captions import caption
 from analysis.templating import render
 
+ENGINE_NAMES = {"reference": "reference", "lammps": "LAMMPS"}
+
 # How each quantity is measured: the report quotes these functions' docstrings.
 METHODS = [("Wall peak", observables.step_wall_peak),
            ("Sampled wall peak", observables.wall_peak),
@@ -60,12 +62,46 @@ def with_timestep_checks(rows: list[dict], checks: Path) -> list[dict]:
     return [{**row, "timestep": timestep_check(found.get(row["key"]))} for row in rows]
 
 
+def on_ensembles(rows: list[dict], record: dict | None) -> list[dict]:
+    """The claims rows, each claim that uses a chaotic scene shown and decided on its
+    ensembles (analysis.paper.ensembles): per engine the median and 10-90 % range of its
+    numbers, and the verdict from the fraction of realisations in which it holds (the
+    unperturbed run's verdict kept beside it)."""
+    if not record:
+        return rows
+    by_key = {c.key: c for c in claims.CLAIMS}
+    out = []
+    for row in rows:
+        found = record["claims"].get(row["key"])
+        if not found:
+            out.append(row)
+            continue
+        show = by_key[row["key"]].show
+        shown = {}
+        for engine, summary in found.items():
+            q = summary["quantiles"]
+            shown[engine] = (f"median {show(tuple(v[1] for v in q))}; 10-90 %: "
+                             f"{show(tuple(v[0] for v in q))} to {show(tuple(v[2] for v in q))}")
+        held = " and ".join(f"{s['holds_fraction']:.0%} of {s['realisations']} "
+                            f"{ENGINE_NAMES[engine]}" for engine, s in found.items())
+        decided = {s["verdict"] for s in found.values()}
+        verdict = decided.pop() if len(decided) == 1 else "the engines' ensembles differ"
+        out.append({**row, **{e: shown[e] for e in shown},
+                    "verdict": f"{verdict} on the ensembles (holds in {held} realisations); "
+                               f"the unperturbed run: {row['verdict']}",
+                    "ensemble": found})
+    return out
+
+
 def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple[dict, list]:
     """The report template's context, and the claims rows (claims.json)."""
     comparisons = [results.comparison(s) for s in scenes]
     horizons = {c["scene"]: c["predictability_horizon_s"] for c in comparisons if c["chaotic"]}
-    rows = with_timestep_checks(claims.evaluate(results, set(scenes), horizons),
-                                paths.claims_timestep(Path(out).parent))
+    root = Path(out).parent
+    ensembles = paths.ensembles_file(root, "ensembles.json")
+    record = json.loads(ensembles.read_text()) if ensembles.is_file() else None
+    rows = on_ensembles(with_timestep_checks(claims.evaluate(results, set(scenes), horizons),
+                                             paths.claims_timestep(root)), record)
     scene_files = [results.model(s).scene.path for s in scenes]
     calibrated = "uniform_steel_solitary" if "uniform_steel_solitary" in scenes else scenes[0]
     striker = results.model(calibrated).scene.striker
@@ -75,6 +111,8 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
         "methods": [{"name": n, "text": docstring(m)} for n, m in METHODS],
         "figures": [figure(f, out) for f in figures],
         "not_evaluated": claims.not_evaluated(set(scenes)), "scenes": scenes,
+        "ensembles": None if record is None else {
+            **record, "figure": figure(paths.ensembles_file(root, "bands.png"), out)},
         "provenance": provenance.record(*scene_files, paths.MATERIALS),
         "striker": {"drop_height_m": striker.drop_height or 0.0,
                     "velocity_m_s": striker.velocity},

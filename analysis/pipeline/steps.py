@@ -515,6 +515,35 @@ def claims_timestep(scene_names, out, scenes_dir=paths.SCENES) -> list[dict]:
     return rows
 
 
+def lammps_in_scratch(model):
+    """One LAMMPS run of a model in a scratch folder of its own, removed afterwards."""
+    import tempfile
+    with tempfile.TemporaryDirectory(prefix="lammps-") as tmp:
+        return run_lammps_engine(model, Path(tmp) / "run")
+
+
+def ensembles(results, scene_names, config_path, out_dir, scenes_dir=paths.SCENES) -> dict:
+    """The ensembles of the chaotic scenes (those whose comparison says chaotic) and of the
+    scenes of the claims that use them (analysis.paper.ensembles): ensembles.json and the
+    bands figure in out_dir."""
+    from analysis.paper import ensembles as study
+    from analysis.paper import figures
+    from analysis.pipeline.results import Results
+    from analysis.setup.schema import load_validated
+    config = load_validated(config_path, "ensembles.schema.json")
+    runs = Results(results, scenes_dir)
+    comparisons = {n: runs.comparison(n) for n in scene_names}
+    chaotic = {n for n, c in comparisons.items() if c["chaotic"]}
+    scenes = {n: load_scene(paths.scene_file(n, scenes_dir)) for n in scene_names}
+    record, bands = study.study(scenes, chaotic, config, lammps=lammps_in_scratch)
+    out_dir = Path(out_dir)
+    write_json(out_dir / "ensembles.json", record)
+    figures.ensemble_bands(bands, list(record["scenes"]),
+                           {n: comparisons[n]["predictability_horizon_s"] for n in chaotic},
+                           out_dir / "bands")
+    return record
+
+
 def calibrate(scene_path, target_wall_peak: float) -> tuple[float, float]:
     """The drop height (m) whose reference wall peak is target_wall_peak (N), and that peak."""
     from analysis.paper.calibration import calibrate_drop_height

@@ -28,25 +28,27 @@ from analysis.engines.trajectory import Trajectory
 from analysis.errors import EngineError
 from analysis.model.chain import ChainModel
 
+# MDAnalysis warns on every dump it opens (it has no dt; the steps give the times): read
+# from several threads at once (ensembles), a per-call filter would race, so one filter here
+warnings.filterwarnings("ignore", message="Reader has no dt information")
+
 
 def read_atoms(path, n_bodies: int, has_wall: bool, on_frame: Callable[[], None] | None = None):
     """Steps, z (m), vz (m/s) and wall force (N) per frame from the per-atom dump;
     on_frame() after each frame."""
     columns = ["v_z_full", "v_vz_full"] + ([WALL_COLUMN] if has_wall else [])
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message="Reader has no dt information")
-        reader = DumpReader(str(path), additional_columns=columns, convert_units=False)
-        if reader.n_atoms != n_bodies:
-            raise EngineError(f"{path}: {reader.n_atoms} atoms, the model has {n_bodies}")
-        steps, z, vz, wall = [], [], [], []
-        for ts in reader:
-            steps.append(int(ts.data["step"]))
-            z.append(np.asarray(ts.data["v_z_full"], dtype=float))
-            vz.append(np.asarray(ts.data["v_vz_full"], dtype=float))
-            wall.append(float(ts.data[WALL_COLUMN][-1]) if has_wall else 0.0)
-            if on_frame is not None:
-                on_frame()
-        reader.close()
+    reader = DumpReader(str(path), additional_columns=columns, convert_units=False)
+    if reader.n_atoms != n_bodies:
+        raise EngineError(f"{path}: {reader.n_atoms} atoms, the model has {n_bodies}")
+    steps, z, vz, wall = [], [], [], []
+    for ts in reader:
+        steps.append(int(ts.data["step"]))
+        z.append(np.asarray(ts.data["v_z_full"], dtype=float))
+        vz.append(np.asarray(ts.data["v_vz_full"], dtype=float))
+        wall.append(float(ts.data[WALL_COLUMN][-1]) if has_wall else 0.0)
+        if on_frame is not None:
+            on_frame()
+    reader.close()
     return np.array(steps), np.array(z), np.array(vz), np.array(wall)
 
 

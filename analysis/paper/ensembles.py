@@ -1,0 +1,169 @@
+"""Claims that survive chaos: each chaotic scene, and every scene of a claim that uses one,
+run as an ensemble of perturbed realisations in both engines, and those claims decided on
+the ensemble.
+
+Three of the shock scenes are chaotic after a few ms (analysis.measure.compare): a 1e-12
+change of the striker's speed moves their late wall peak by tens of percent, so one run is
+one sample of a distribution. An experiment's striker speed and bead masses vary by far more
+than that; the ensemble draws them (inputs/studies/ensembles.yaml):
+
+- the striker's impact speed, scaled by 1 + s N(0, 1) (one draw per realisation, shared by
+  all its scenes: one drop, different chains);
+- each bead's mass, scaled by 1 + m_material N(0, 1) (drawn per bead and scene; the rest
+  state is that of the drawn masses).
+
+Realisation i is the same in both engines (same draws); the reference runs all of them,
+LAMMPS the first few. Per realisation, every claim is measured with its own measure
+(analysis.paper.claims) on that realisation's runs of its scenes, and its verdict rule says
+whether it holds. A claim holds on the ensemble when it holds in at least decisive_fraction
+of the realisations (of each engine), fails when it holds in at most 1 - decisive_fraction,
+and is undecided in between. The two engines are checked to draw from one distribution by
+two-sample tests (Mann-Whitney U and Kolmogorov-Smirnov) on each chaotic scene's wall peak
+and wall rise time.
+"""
+
+import zlib
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from analysis.engines import reference
+from analysis.measure import metrics, observables
+from analysis.measure.runs import MemoryRuns
+from analysis.model import chain
+from analysis.paper import claims
+from analysis.setup import scenes as scene_files
+
+QUANTILES = (0.1, 0.5, 0.9)  # the range (10-90 %) and the median reported
+# The wall force oscillates too fast for a band of its samples to be read: the bands show its
+# envelope, the largest dynamic wall force over a sliding window of this length (s).
+ENVELOPE_WINDOW = 50e-6
+
+
+def ensemble_scenes(chaotic: set[str], available: set[str]) -> tuple[list[str], list]:
+    """The scenes to run as ensembles (the chaotic ones and every scene of a claim that uses
+    one) and those claims, from the scenes available."""
+    used = [c for c in claims.CLAIMS if set(c.scenes) & chaotic and set(c.scenes) <= available]
+    names = set(chaotic) | {s for c in used for s in c.scenes}
+    return sorted(names), used
+
+
+def draw(scene, realisation: int, config: dict) -> chain.ChainModel:
+    """The model of one realisation of a scene: its striker's speed and bead masses drawn
+    (module docstring), reproducibly from (seed, realisation) and the scene's name."""
+    seed = config["seed"]
+    speed = np.random.default_rng([seed, realisation])
+    factor = 1.0 + config["striker_speed_spread"] * speed.standard_normal()
+    masses = np.random.default_rng([seed, realisation, zlib.crc32(scene.name.encode())])
+    spread = np.array([config["bead_mass_spread"].get(s.material.name, 0.0)
+                       for s in scene.chain for _ in range(s.count)])
+    factors = 1.0 + spread * masses.standard_normal(spread.size)
+    return chain.build(scene_files.with_striker_speed_scaled(scene, factor), factors)
+
+
+def scene_measures(model, traj, signals) -> dict:
+    """What the ensemble keeps of one run of a scene: the wall peak (N, over every step),
+    the wall force's rise time (s), and the series of the dynamic wall force's envelope (N,
+    its largest value over ENVELOPE_WINDOW centred on each sample) and of the energy in the
+    soft sections (fraction of the striker's energy; NaN without PTFE)."""
+    from scipy.ndimage import maximum_filter1d
+    t = signals["time_s"].to_numpy()
+    wall = signals["wall_N"].to_numpy()
+    soft = (observables.soft_energy_fraction(model, signals)
+            if any(s.material == "ptfe" for s in model.sections) else np.full(t.size, np.nan))
+    window = max(1, round(ENVELOPE_WINDOW / model.scene.run.output_interval))
+    return {"wall_peak_N": observables.step_wall_peak(traj)[0],
+            "rise_time_s": metrics.rise_time(t, wall),
+            "wall_envelope_N": maximum_filter1d(metrics.dynamic(wall), size=window),
+            "soft_fraction": soft, "time_s": t}
+
+
+def run(scenes: dict, used: list, config: dict, engine: str, count: int, simulate,
+        workers: int = 1):
+    """count realisations of the scenes (name -> Scene) in one engine, simulate(model) giving
+    each trajectory (on workers threads: for LAMMPS, whose runs are processes of their own):
+    per scene the lists of scene_measures, per claim (of used) the list of its values, one
+    per realisation."""
+    per_scene = {name: [] for name in scenes}
+    values = {c.key: [] for c in used}
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        for i in range(count):
+            models = {name: draw(scene, i, config) for name, scene in scenes.items()}
+            trajectories = dict(zip(models, pool.map(simulate, models.values()), strict=True))
+            runs = MemoryRuns()
+            for name, model in models.items():
+                runs.add(model, trajectories[name], engine)
+                per_scene[name].append(scene_measures(model, trajectories[name],
+                                                      runs.signals(name, engine)))
+            for claim in used:
+                values[claim.key].append(claims.measure(claim, runs, engine))
+    return per_scene, values
+
+
+def quantiles(samples) -> list[float]:
+    return [float(q) for q in np.quantile(np.asarray(samples, dtype=float), QUANTILES)]
+
+
+def two_sample(a, b) -> dict:
+    """Whether two samples (LAMMPS', the reference's) come from one distribution: the
+    p-values of the Mann-Whitney U and the Kolmogorov-Smirnov tests."""
+    from scipy import stats
+    return {"mann_whitney_p": float(stats.mannwhitneyu(a, b).pvalue),
+            "kolmogorov_smirnov_p": float(stats.ks_2samp(a, b).pvalue),
+            "n": [len(a), len(b)]}
+
+
+def claim_summary(claim, samples: list[tuple], config: dict) -> dict:
+    """A claim on one engine's ensemble: the median and 10-90 % range of each of its numbers,
+    the fraction of realisations in which it holds, and the verdict on the ensemble."""
+    holds = [claim.verdict(v).startswith("agrees") for v in samples]
+    fraction = float(np.mean(holds))
+    decisive = config["decisive_fraction"]
+    verdict = ("agrees" if fraction >= decisive else
+               "does not agree" if fraction <= 1.0 - decisive else "undecided")
+    columns = np.asarray(samples, dtype=float).T
+    return {"realisations": len(samples), "holds_fraction": fraction, "verdict": verdict,
+            "quantiles": [quantiles(c) for c in columns],
+            "values": [list(v) for v in samples]}
+
+
+def band(measures: list[dict], key: str) -> dict:
+    """The 10 %, median and 90 % series of one quantity over the realisations."""
+    stack = np.array([m[key] for m in measures])
+    low, mid, high = np.quantile(stack, QUANTILES, axis=0)
+    return {"time_s": measures[0]["time_s"], "low": low, "median": mid, "high": high}
+
+
+def study(all_scenes: dict, chaotic: set[str], config: dict, lammps=None,
+          workers: int = 2) -> tuple[dict, dict]:
+    """The ensembles: (the record for ensembles.json, the bands for the figure: per scene
+    and engine, band() of the wall force's envelope and the soft-section energy).
+    lammps(model) runs a model in LAMMPS (analysis.pipeline.steps); without it, the
+    reference alone."""
+    names, used = ensemble_scenes(chaotic, set(all_scenes))
+    scenes = {n: all_scenes[n] for n in names}
+    engines = {"reference": (config["realisations"], reference.simulate, 1)}
+    if lammps is not None and config["lammps_realisations"]:
+        engines["lammps"] = (config["lammps_realisations"], lammps, workers)
+    results = {e: run(scenes, used, config, e, n, simulate, w)
+               for e, (n, simulate, w) in engines.items()}
+    record = {"config": config, "chaotic": sorted(chaotic), "scenes": {}, "claims": {}}
+    bands = {}
+    for name in names:
+        entry = {}
+        for engine, (per_scene, _) in results.items():
+            measures = per_scene[name]
+            entry[engine] = {k: {"values": [m[k] for m in measures],
+                                 "quantiles": quantiles([m[k] for m in measures])}
+                             for k in ("wall_peak_N", "rise_time_s")}
+            bands[name, engine] = {k: band(measures, k) for k in ("wall_envelope_N", "soft_fraction")}
+        if len(results) == 2:
+            entry["same_distribution"] = {
+                k: two_sample(entry["lammps"][k]["values"], entry["reference"][k]["values"])
+                for k in ("wall_peak_N", "rise_time_s")}
+        record["scenes"][name] = entry
+    for claim in used:
+        record["claims"][claim.key] = {
+            engine: claim_summary(claim, values[claim.key], config)
+            for engine, (_, values) in results.items()}
+    return record, bands
