@@ -79,3 +79,22 @@ def test_section_energies_vanish_at_rest_and_account_for_the_wave(make_model):
         + struck.mass[0] * 9.81 * (traj.position_m[last, 0] - struck.position[0])
     given = struck.striker_energy() - striker_now
     assert held[last] == pytest.approx(given, rel=1e-6)
+
+
+def test_energy_held_by_any_beads_is_counted_as_a_sections(make_model):
+    """observables.held_energy of a section's beads is that section's energy column to the
+    last bit (one formula), and of all the beads the sum of the sections' columns."""
+    chain = [{"material": "steel316", "count": 3}, {"material": "ptfe", "count": 3},
+             {"material": "steel316", "count": 3}]
+    model = make_model(chain=chain, wall={"material": "steel316"}, gravity=9.81,
+                       run={"duration": 3e-4, "timestep": 1e-8, "output_interval": 1e-6})
+    traj = reference.simulate(model)
+    energies = observables.energies(model, traj)
+    for span in model.sections:
+        np.testing.assert_array_equal(
+            observables.held_energy(model, traj, span.first_bead, span.last_bead),
+            energies[f"energy_{span.label}_J"])
+    whole = observables.held_energy(model, traj, 1, model.n_beads)
+    total = sum(energies[f"energy_{s.label}_J"] for s in model.sections)
+    # The same terms summed in another order: round-off of ~1e-16 of the striker's energy.
+    np.testing.assert_allclose(whole, total, rtol=0, atol=1e-12 * model.striker_energy())

@@ -45,35 +45,55 @@ def sensor_force(model: ChainModel, traj: Trajectory, bead: int) -> np.ndarray:
     return 0.5 * (traj.contact_force_N[:, bead - 1] + below)
 
 
-def energies(model: ChainModel, traj: Trajectory) -> dict[str, np.ndarray]:
-    """Energy series (J), keyed by signal column name."""
+def _held_terms(model: ChainModel, traj: Trajectory):
+    """What the energy held by beads is summed from: each body's kinetic energy, each
+    contact's elastic energy in excess of the static state, and that excess of the contact
+    below each bead (the wall's counted twice, so its half is all of it)."""
     kinetic_body = 0.5 * model.mass * traj.velocity_m_s**2
-    k = model.contact_stiffness
-    elastic = hertz.elastic_energy(traj.contact_force_N, k).sum(axis=1)
     excess = _excess_elastic(traj.contact_force_N, model.static_contact_force,
-                             contact_overlap(model, traj), k)
+                             contact_overlap(model, traj), model.contact_stiffness)
     wall = model.wall
     wall_excess = np.zeros_like(traj.time_s)
     if wall is not None:
-        elastic = elastic + hertz.elastic_energy(traj.wall_force_N, wall.stiffness)
         wall_overlap = model.radius[-1] - traj.position_m[:, -1]
         wall_excess = _excess_elastic(traj.wall_force_N, model.static_wall_force, wall_overlap,
                                       wall.stiffness)
+    # Contact c joins body c and c+1: bead b has contact b-1 above and b (or the wall) below;
+    # the wall contact counts twice its half, i.e. wholly, for the bottom bead.
+    below = np.column_stack([excess[:, 1:], 2.0 * wall_excess])
+    return kinetic_body, excess, below
+
+
+def _held(terms, first: int, last: int) -> np.ndarray:
+    kinetic_body, excess, below = terms
+    inner = excess[:, first:last].sum(axis=1)
+    boundary = 0.5 * (excess[:, first - 1] + below[:, last - 1])
+    return kinetic_body[:, first:last + 1].sum(axis=1) + inner + boundary
+
+
+def held_energy(model: ChainModel, traj: Trajectory, first: int, last: int) -> np.ndarray:
+    """Energy held by the beads first to last (bead numbers, inclusive), counted as a
+    section's (the module's docstring): their kinetic energy, their inner contacts' and half
+    of their two boundary contacts' elastic energy in excess of the static state (J)."""
+    return _held(_held_terms(model, traj), first, last)
+
+
+def energies(model: ChainModel, traj: Trajectory) -> dict[str, np.ndarray]:
+    """Energy series (J), keyed by signal column name."""
+    terms = _held_terms(model, traj)
+    k = model.contact_stiffness
+    elastic = hertz.elastic_energy(traj.contact_force_N, k).sum(axis=1)
+    if model.wall is not None:
+        elastic = elastic + hertz.elastic_energy(traj.wall_force_N, model.wall.stiffness)
     body_force = model.body_force()
     potential = np.zeros_like(traj.time_s)
     if body_force is not None:
         potential = -((traj.position_m - model.position) * body_force).sum(axis=1)
-    kinetic = kinetic_body.sum(axis=1)
+    kinetic = terms[0].sum(axis=1)
     out = {"energy_kinetic_J": kinetic, "energy_elastic_J": elastic,
            "energy_potential_J": potential, "energy_total_J": kinetic + elastic + potential}
-    # Contact c joins body c and c+1: bead b has contact b-1 above and b (or the wall) below;
-    # the wall contact counts twice its half, i.e. wholly, for the bottom section.
-    below = np.column_stack([excess[:, 1:], 2.0 * wall_excess])
     for span in model.sections:
-        beads = slice(span.first_bead, span.last_bead + 1)
-        inner = excess[:, span.first_bead:span.last_bead].sum(axis=1)
-        boundary = 0.5 * (excess[:, span.first_bead - 1] + below[:, span.last_bead - 1])
-        out[f"energy_{span.label}_J"] = kinetic_body[:, beads].sum(axis=1) + inner + boundary
+        out[f"energy_{span.label}_J"] = _held(terms, span.first_bead, span.last_bead)
     return out
 
 
