@@ -18,6 +18,7 @@ Outputs go under a results root (``results/`` in the pipeline), laid out as
     <root>/accuracy/accuracy.csv, converged.json, error_model.json, study.json, cost_vs_n.csv,
                     claims_timestep.json,
                     <figure>.png|.pdf
+    <root>/disagreements/<study>.json, <study>.png|.pdf   (each disagreement with the paper)
 
 A *run* is one engine's integration of a scene: ``reference``, ``lammps``, or
 ``perturbed`` (the reference with the striker's speed perturbed, analysis.measure.compare).
@@ -45,6 +46,7 @@ SCENES = INPUTS / "scenes"
 TEMPLATES = DATA / "templates"
 STUDIES = INPUTS / "studies"
 ACCURACY_STUDY = STUDIES / "accuracy.yaml"
+DISAGREEMENTS_STUDY = STUDIES / "disagreements.yaml"
 # The error model simulate --timestep auto uses: the accuracy study's fit, kept in the
 # repository (the study writes a fresh one to <root>/accuracy/error_model.json).
 ERROR_MODEL = STUDIES / "error_model.json"
@@ -167,3 +169,13 @@ def accuracy_scene(root, scene: str, ext: str) -> Path:
 
 def accuracy_file(root, name: str) -> Path:
     return accuracy_dir(root) / name
+
+
+def disagreements_dir(root) -> Path:
+    return Path(root) / "disagreements"
+
+
+def disagreement(root, study: str, ext: str = "json") -> Path:
+    """A disagreement study's results (json) or figure (png, pdf)
+    (analysis.paper.disagreements)."""
+    return disagreements_dir(root) / f"{study}.{ext}"

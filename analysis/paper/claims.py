@@ -136,6 +136,7 @@ def late_soft_fraction(run: Run) -> float:
 
 
 US = 1e6  # s -> us, for showing times
+WEAK = 0.10  # a relative change of the wall peak below this is the paper's "weak effect"
 PRECOMPRESSED_VS_PLAIN = ("double_container_precompressed_solitary", "double_container_solitary")
 
 # ---- the claims ---------------------------------------------------------------------------
@@ -265,8 +266,8 @@ CLAIMS = (
                     "with and without gravity)",
           scenes=("single_container_solitary", "single_container_solitary_no_gravity"),
           measure=each(wall_peak), show=lambda v: f"{v[0]:.2f} vs {v[1]:.2f} N ({v[0] / v[1] - 1:+.0%})",
-          verdict=Direction(lambda v: abs(v[0] / v[1] - 1) < 0.10, "under 10 % change",
-                            "gravity changes the wall peak by 10 % or more")),
+          verdict=Direction(lambda v: abs(v[0] / v[1] - 1) < WEAK, f"under {WEAK * 100:g} % change",
+                            f"gravity changes the wall peak by {WEAK * 100:g} % or more")),
 )
 
 
