@@ -16,6 +16,7 @@ from analysis.errors import InputError
 from analysis.measure.compare import PERTURBATION
 from analysis.paper.accuracy_figures import FIGURES as ACCURACY_FIGURE_NAMES
 from analysis.paper.captions import caption as figure_caption
+from analysis.paper.disagreements import study_scenes
 from analysis.pipeline.dependencies import module_files, step_files
 from analysis.setup.scenes import figure_scenes
 from analysis.setup.schema import load_validated, validate
@@ -65,6 +66,19 @@ try:
             f"unknown scene(s) {', '.join(MISSING)}",
             "use file stems of inputs/scenes/*.yaml",
         )
+    # The disagreement studies run when the config names their file: its keys are the studies.
+    DISAGREEMENTS_FILE = config.get("disagreements_study")
+    DISAGREEMENTS = []
+    if DISAGREEMENTS_FILE:
+        DISAGREEMENTS = list(load_validated(DISAGREEMENTS_FILE, "disagreements.schema.json"))
+        MISSING = sorted(set(study_scenes()) - set(ALL_SCENES))
+        if MISSING:
+            raise InputError(
+                "inputs/pipeline.yaml",
+                "disagreements_study",
+                f"the studies need scene(s) {', '.join(MISSING)}, not in inputs/scenes/",
+                "restore those scene files, or drop the key to skip the studies",
+            )
     # Each figure across scenes -> the selected scenes whose files list it (their figures key).
     FIGURE_SCENES = figure_scenes(paths.scene_file(s, "inputs/scenes") for s in SCENES)
 except InputError as error:
@@ -300,8 +314,40 @@ rule claims_timestep:
         "python -m analysis claims-timestep --scenes {params.scenes} --out {output} > {log} 2>&1"
 
 
+if DISAGREEMENTS:
+
+    rule disagreements:
+        # `snakemake disagreements`: each claims-table row that disagrees with the paper,
+        # examined by reference runs of its claim's scenes (analysis.paper.disagreements).
+        input:
+            config=DISAGREEMENTS_FILE,
+            scenes=[SCENE.format(scene=s) for s in study_scenes()],
+            code=step_files("disagreements"),
+        output:
+            results=[paths.disagreement(R, s) for s in DISAGREEMENTS],
+            **{
+                s: report(
+                    paths.disagreement(R, s, "png"),
+                    caption=caption(s),
+                    category="Disagreements",
+                )
+                for s in DISAGREEMENTS
+            },
+            pdfs=[paths.disagreement(R, s, "pdf") for s in DISAGREEMENTS],
+        log:
+            paths.log(R, "disagreements"),
+        conda:
+            ENV
+        shell:
+            "python -m analysis disagreements --config {input.config} --results results"
+            " > {log} 2>&1"
+
+
 rule report:
     input:
+        disagreements=[
+            paths.disagreement(R, s, ext) for s in DISAGREEMENTS for ext in ("json", "png")
+        ],
         claims_timestep=paths.claims_timestep(R),
         accuracy=list(ACCURACY_OUT.values()),
         accuracy_figures=ACCURACY_PNGS,

@@ -101,6 +101,10 @@ def _claims_timestep(args):
     steps.claims_timestep(args.scenes, args.out)
 
 
+def _disagreements(args):
+    print(json.dumps(steps.disagreements(args.config, args.results, args.studies)))
+
+
 def _report(args):
     steps.report(args.results, args.scenes, args.figures, args.out, args.scenes_dir)
 
@@ -304,6 +308,16 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     ct.add_argument("--scenes", nargs="+", required=True, metavar="NAME",
                     help="scene names (file stems)")
     ct.add_argument("--out", required=True, metavar="FILE", help="the checks (.json)")
+
+    dis = command("disagreements", _disagreements, "each claim that disagrees with the paper, "
+                  "examined: runs testing its candidate explanations, a figure, a conclusion",
+                  scene=False)
+    dis.add_argument("--config", default=str(paths.DISAGREEMENTS_STUDY), metavar="FILE",
+                     help="the disagreement studies (YAML)")
+    dis.add_argument("--results", default="results", metavar="DIR",
+                     help="results root: writes DIR/disagreements/<study>.json, .png, .pdf")
+    dis.add_argument("--studies", nargs="+", metavar="NAME",
+                     help="only these studies (top-level keys of --config; default: all)")
 
     acc = command("accuracy-scene", _accuracy_scene,
                   "accuracy study of one scene: its runs against the converged answer")

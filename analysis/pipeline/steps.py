@@ -7,6 +7,7 @@ call, one function per command.
                      (given the results root) scene_outputs
     scene_outputs  : compare the three runs, then the scene's figures
     accuracy_scene, accuracy : the accuracy study (one scene; across scenes)
+    disagreements  : each disagreement with the paper examined (its study's runs, figure)
     summary_figures, report, calibrate
     integrate, render, run_lammps, parse, signals, compare, scene_figures: the single steps,
                    for use by hand (e.g. to inspect a rendered LAMMPS input)
@@ -513,6 +514,40 @@ def claims_timestep(scene_names, out, scenes_dir=paths.SCENES) -> list[dict]:
     rows = check.sensitivity({n: load_scene(paths.scene_file(n, scenes_dir)) for n in scene_names})
     write_json(out, rows)
     return rows
+
+
+def disagreements(config_path, results, studies=None, scenes_dir=paths.SCENES) -> dict:
+    """The disagreement studies (analysis.paper.disagreements), all or those named: each
+    study's result (JSON, with its wall-clock time and provenance) and figure (PNG and PDF)
+    under results/disagreements/; returns each study's wall-clock time (s), also printed."""
+    import time
+
+    from analysis import progress, provenance
+    from analysis.errors import InputError
+    from analysis.paper import disagreements as study
+    from analysis.paper import disagreements_figures
+    config = study.load_config(config_path, scenes_dir)
+    names = list(studies or study.STUDIES)
+    unknown = [n for n in names if n not in study.STUDIES]
+    if unknown:
+        raise InputError(config_path, "--studies", f"unknown study {', '.join(unknown)}",
+                         f"choose from {', '.join(study.STUDIES)}")
+    inputs = [config_path, paths.MATERIALS,
+              *(paths.scene_file(s, scenes_dir) for s in study.study_scenes())]
+    times, began = {}, time.perf_counter()
+    for name in names:
+        start = time.perf_counter()
+        result = study.STUDIES[name](config[name], scenes_dir)
+        times[name] = result["wall_clock_s"] = time.perf_counter() - start
+        result["provenance"] = provenance.record(*inputs)
+        write_json(paths.disagreement(results, name), result)
+        disagreements_figures.FIGURES[name](result, paths.disagreement(results, name, "png")
+                                            .with_suffix(""))
+        progress.note(f"disagreements: {name}: {result['runs']} reference runs in "
+                      f"{times[name]:.3g} s")
+    progress.note(f"disagreements: {len(names)} studies in {time.perf_counter() - began:.3g} s "
+                  "(with their figures)")
+    return times
 
 
 def calibrate(scene_path, target_wall_peak: float) -> tuple[float, float]:
