@@ -536,16 +536,16 @@ def formula_force(scene: Scene, speed: float) -> float:
         1e-12, 1e9, rtol=1e-12))
 
 
-def _speed_point(run: Run, factor: float, pairs) -> dict:
+def speed_point(run: Run, factor: float, pairs) -> dict:
     """The claim steel_speed's numbers on a run (speed, incident amplitude, the formula's
     speed), its verdict, and the time-of-flight speed between each pair of beads."""
     claim = CLAIMS["steel_speed"]
     values = tuple(float(v) for v in claim.measure(run))
+    between = {(a, b): claims.speed_between(a, b)(run) for a, b in pairs}
     return {"energy_factor": factor, "speed_m_s": values[0], "amplitude_N": values[1],
             "formula_m_s": values[2], "verdict": claim.verdict(values),
-            "pairs": [{"beads": [a, b], "speed_m_s": float(claims.speed_between(a, b)(run)[0]),
-                       "verdict": claim.verdict(claims.speed_between(a, b)(run))}
-                      for a, b in pairs]}
+            "pairs": [{"beads": [a, b], "speed_m_s": float(found[0]),
+                       "verdict": claim.verdict(found)} for (a, b), found in between.items()]}
 
 
 def steel_speed(config: dict, scenes_dir=paths.SCENES) -> dict:
@@ -558,19 +558,20 @@ def steel_speed(config: dict, scenes_dir=paths.SCENES) -> dict:
     pairs = [tuple(p) for p in config["sensor_pairs"]]
     measured = claims.paper_number(claim.paper_experimental)
     amplitude = claims.paper_number(incident.paper_experimental)
-    points = [_speed_point(simulate(energy_scaled(base, f)), f, pairs)
+    points = [speed_point(simulate(energy_scaled(base, f)), f, pairs)
               for f in log_spaced(config["energy_factors"])]
     factors = [p["energy_factor"] for p in points]
 
     def run_at(x, values):
         factor = interpolated(factors, values, x)
-        return None if factor is None else _speed_point(simulate(energy_scaled(base, factor)),
+        return None if factor is None else speed_point(simulate(energy_scaled(base, factor)),
                                                         factor, pairs)
 
     at_amplitude = run_at(amplitude, [p["amplitude_N"] for p in points])
     at_speed = run_at(measured, [p["speed_m_s"] for p in points])
     result = {"claim": claim.key, "statement": claim.statement, "scene": base.name,
-              "measured_m_s": measured, "paper_amplitude_N": amplitude, "points": points,
+              "measured_m_s": measured, "paper_amplitude_N": amplitude,
+              "output_interval_s": base.run.output_interval, "points": points,
               "nominal": next(p for p in points if p["energy_factor"] == 1.0),
               "at_paper_amplitude": at_amplitude, "at_measured_speed": at_speed,
               "formula_force_N": formula_force(base, measured),
