@@ -380,9 +380,12 @@ def alternating_conclusion(result: dict) -> str:
     text += (f"; under the solitary striker its wall peak is higher in "
              f"{_names(worse('solitary', 'wall_peak', True), total)}")
     everywhere = [measures[m]["short"] for m, names in robust.items() if len(names) == total]
-    reconciling = (f"the paper's statement holds for the shock wall peak in "
-                   f"{_names(higher, total)}" if higher else
-                   "no reading reconciles the shock wall peak with the paper")
+    always = worse("shock", "wall_peak", True)
+    by_median = [r for r in higher if r not in always]
+    held = ([f"in every realisation in {_names(always, total)}"] if always else []) + \
+        ([f"by the median only in {_names(by_median, total)}"] if by_median else [])
+    reconciling = (f"the paper's statement holds for the shock wall peak {' and '.join(held)}"
+                   if higher else "no reading reconciles the shock wall peak with the paper")
     if everywhere:
         reconciling += (f", and for the {' and the '.join(everywhere)} in every reading of "
                         "the chain")
@@ -600,10 +603,11 @@ def steel_speed_conclusion(result: dict) -> str:
                 f"and at the experiment's ~{paper:g} N it is {at_amp['speed_m_s']:.0f} m/s")
         amplitude_fits = False
     else:
-        text = (f"The model's time of flight gives the measured {measured:g} m/s only at an "
+        text = (f"The model's time of flight gives the measured {measured:g} m/s only near an "
                 f"incident amplitude of {at_speed['amplitude_N']:.2f} N "
-                f"({at_speed['energy_factor']:.3g}x the paper's striker energy; Nesterenko's "
-                f"formula: a peak contact force of {result['formula_force_N']:.2f} N), "
+                f"({at_speed['energy_factor']:.3g}x the paper's striker energy, where the run "
+                f"gives {at_speed['speed_m_s']:.0f} m/s; Nesterenko's formula: a peak contact "
+                f"force of {result['formula_force_N']:.2f} N), "
                 f"{paper / at_speed['amplitude_N']:.0f} times below the experiment's ~{paper:g} N, "
                 + there)
         amplitude_fits = holds(result["amplitude_verdict"])

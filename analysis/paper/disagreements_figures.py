@@ -5,7 +5,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
 
 from analysis.paper.figures import save, scene_label
 
@@ -129,10 +129,13 @@ def precompression(result: dict, base: Path):
         ax.axvline(result["paper_force_N"], **PAPER,
                    label=f"the paper's {result['paper_force_N']:g} N")
         ax.set_ylabel(label)
-    axes[0].legend(fontsize=7, ncol=2)
+    # one key for the three panels, on a row of its own above them (inside, it hid data)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="upper left", ncol=2, fontsize=7,
+               frameon=False, bbox_to_anchor=(0.1, 0.96))
+    axes[-1].yaxis.set_major_locator(MaxNLocator(integer=True))  # a count
     axes[-1].set_xlabel(f"added force on bead {', '.join(map(str, result['beads']))} (N)")
     _title(fig, "Precompressed double container against the added force (0.47 g striker)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
     return save(fig, base)
 
 
