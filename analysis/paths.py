@@ -19,6 +19,7 @@ Outputs go under a results root (``results/`` in the pipeline), laid out as
                     claims_timestep.json,
     <root>/ensembles/ensembles.json, bands.png|.pdf  (the chaotic scenes' ensembles)
                     <figure>.png|.pdf
+    <root>/disagreements/<study>.json, <study>.png|.pdf   (each disagreement with the paper)
 
 A *run* is one engine's integration of a scene: ``reference``, ``lammps``, or
 ``perturbed`` (the reference with the striker's speed perturbed, analysis.measure.compare).
@@ -47,6 +48,7 @@ TEMPLATES = DATA / "templates"
 STUDIES = INPUTS / "studies"
 ACCURACY_STUDY = STUDIES / "accuracy.yaml"
 ENSEMBLE_STUDY = STUDIES / "ensembles.yaml"
+DISAGREEMENTS_STUDY = STUDIES / "disagreements.yaml"
 # The error model simulate --timestep auto uses: the accuracy study's fit, kept in the
 # repository (the study writes a fresh one to <root>/accuracy/error_model.json).
 ERROR_MODEL = STUDIES / "error_model.json"
@@ -174,3 +176,13 @@ def accuracy_scene(root, scene: str, ext: str) -> Path:
 
 def accuracy_file(root, name: str) -> Path:
     return accuracy_dir(root) / name
+
+
+def disagreements_dir(root) -> Path:
+    return Path(root) / "disagreements"
+
+
+def disagreement(root, study: str, ext: str = "json") -> Path:
+    """A disagreement study's results (json) or figure (png, pdf)
+    (analysis.paper.disagreements)."""
+    return disagreements_dir(root) / f"{study}.{ext}"
