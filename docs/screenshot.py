@@ -38,7 +38,7 @@ def main(report="results/report.html", out="docs/report.png") -> None:
         with Image.open(shot) as image:
             # the first page starts below an empty band the size of the window's excess
             dark = np.asarray(image.convert("L"))[:, WIDTH // 4:WIDTH * 3 // 4].min(axis=1) < 128
-            top = max(int(np.argmax(dark)) - 40, 0)  # the first row with text, less a margin
+            top = max(int(np.argmax(dark)) - 150, 0)  # the first dark row (the rule graph), less a margin
             image.crop((0, top, WIDTH, top + KEPT)).save(out)
     print(f"wrote {out}")
 
