@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-WIDTH, TALL, KEPT = 1400, 7000, 2600  # px: the window, and the top part kept
+WIDTH, TALL, KEPT = 1400, 16000, 2600  # px: the window (taller than the page), the top kept
 
 
 def main(report="results/report.html", out="docs/report.png") -> None:
@@ -37,8 +37,10 @@ def main(report="results/report.html", out="docs/report.png") -> None:
                         report.as_uri()], check=True, capture_output=True)
         with Image.open(shot) as image:
             # the first page starts below an empty band the size of the window's excess
-            dark = np.asarray(image.convert("L"))[:, WIDTH // 4:WIDTH * 3 // 4].min(axis=1) < 128
-            top = max(int(np.argmax(dark)) - 150, 0)  # the first dark row (the rule graph), less a margin
+            # the first row with text in the page's text column (right of the menu, left of
+            # the rule graph), less a margin
+            dark = np.asarray(image.convert("L"))[:, 300:700].min(axis=1) < 128
+            top = max(int(np.argmax(dark)) - 40, 0)
             image.crop((0, top, WIDTH, top + KEPT)).save(out)
     print(f"wrote {out}")
 

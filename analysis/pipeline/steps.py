@@ -3,11 +3,13 @@ call, one function per command.
 
     simulate       : one scene in one engine, with guards, horizon and warnings, into a folder
     reference_run  : the pipeline's reference run and its perturbed twin (signals only)
-    lammps_run     : render, run lmp, parse the dumps, signals, into a run folder; then
+    lammps_run     : render, run lmp, parse the dumps (then deleted), into a run folder; then
                      (given the results root) scene_outputs
     scene_outputs  : compare the three runs, then the scene's figures
     accuracy_scene, accuracy : the accuracy study (one scene; across scenes)
     disagreements  : each disagreement with the paper examined (its study's runs, figure)
+    ensembles      : the chaotic scenes as ensembles in both engines; their claims decided on them
+    claims_timestep: every claim at its scenes' timesteps and at half of them
     summary_figures, report, calibrate
     integrate, render, run_lammps, parse, signals, compare, scene_figures: the single steps,
                    for use by hand (e.g. to inspect a rendered LAMMPS input)
