@@ -20,11 +20,12 @@ reference.simulate to the last bit; no trajectory is stored. Per chain the kerne
 - the end state: a two-sample Trajectory per chain (t = 0 and the last step), from which the
   energy left in the soft beads is measured by observables (analysis.measure.batch_outcomes).
 
-Memory layout (the measured choice, benchmarks/batch.py): the state of a block of LANES
-chains is an array (n_bodies, LANES) with the chain index innermost, so every loop of a step
-runs over contiguous chains and vectorises whatever the chain's own structure; numba's prange
-spreads the blocks over the cores. A last, partly filled block is padded with copies of its
-last chain, whose results are dropped.
+Layout (measured, benchmarks/batch.py): numba's prange spreads the chains over the cores and
+each chain runs the single-chain loop on its own contiguous rows, reusing reference._forces and
+reference.net_force. The alternative, blocks of 4-16 chains with the chain index innermost so
+that each loop of a step runs over contiguous chains, was 1.6-2.5x slower per core here: LLVM
+did not vectorise its lane loops (scalar sqrtsd in the compiled code, numba's arrays may alias),
+so the extra indexing cost without the SIMD gain.
 """
 
 import time
@@ -34,91 +35,72 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from analysis.engines.reference import hertz_force
+from analysis.engines import reference
 from analysis.engines.trajectory import Trajectory
 from analysis.model.chain import ChainModel
 
-LANES = 8  # chains per block: one AVX-512 register of float64 (benchmarks/batch.py measures 1-16)
 ARRIVAL_LEVEL_N = 0.1  # N, default level of the dynamic wall force that marks the arrival
-CHUNK_STEPS = 200_000  # steps per block between returns to Python (Ctrl-C; ~0.1-0.3 s)
+CHUNK_STEPS = 200_000  # steps per chain between returns to Python (Ctrl-C; ~0.1-0.3 s)
 
 
 @njit(cache=True, inline="always")
-def _forces(z, g, contact_length, k, k_wall, bottom):
-    """Fill g (n_bodies + 1, lanes) as reference._forces does for each lane: g[c + 1] the force
-    of contact c, g[n] the wall force, g[0] = 0 (never written). A chain without a wall has
-    k_wall 0, whose hertz_force is exactly 0 at any overlap."""
-    n, lanes = z.shape
-    for c in range(n - 1):
-        for lane in range(lanes):
-            g[c + 1, lane] = hertz_force(k[c, lane], contact_length[c, lane]
-                                         - (z[c, lane] - z[c + 1, lane]))
-    for lane in range(lanes):
-        g[n, lane] = hertz_force(k_wall[lane], bottom[lane] - z[n - 1, lane])
-
-
-@njit(cache=True, inline="always")
-def _net_force(g, body_force, i, lane):
-    """reference.net_force of one lane: g[i + 1] - g[i] + body_force[i]. A chain without body
-    forces has body_force 0, and adding 0.0 changes no nonzero force."""
-    return g[i + 1, lane] - g[i, lane] + body_force[i, lane]
-
-
-@njit(cache=True)
-def _advance_block(z, v, g, kick, dt, contact_length, k, k_wall, bottom, body_force, first, stop,
-                   level, wall0, largest, at, area, previous, arrival_step, arrival_low,
-                   arrival_high):
-    """Advance one block from step `first` to step `stop`, (z, v) in place, starting and ending
-    after a full step (closing half kick applied), as reference._integrate does between two
-    samples: the forces of the current state, the opening half kick and drift, then per step
-    the forces and the closing and next opening half kicks fused (two additions, so the bits
-    are those of separate kicks) with the drift, the last step's closing half kick alone. The
-    tracked quantities (per lane, see the module's docstring) are updated after every step."""
-    n, lanes = z.shape
-    _forces(z, g, contact_length, k, k_wall, bottom)
+def _advance_chain(z, v, f, g, kick, dt, contact_length, k, k_wall, bottom, body_force, first,
+                   stop, level, wall0, tracked, arrival_step):
+    """Advance one chain from step `first` to step `stop`, (z, v) in place, starting and ending
+    after a full step (closing half kick applied), exactly as reference._integrate does between
+    two samples with the same force functions: the forces of the current state, the opening
+    half kick and drift, then per step the forces and the closing and next opening half kicks
+    fused (two additions, so the bits are those of separate kicks) with the drift, the last
+    step's closing half kick alone. tracked = [largest wall force, its step, trapezoid sum,
+    previous dynamic wall force, dynamic wall force before and at the arrival] is updated in
+    place, held in locals within the loop (as reference._integrate holds its peak)."""
+    n = z.size
+    reference._forces(z, contact_length, k, k_wall, bottom, g)
     for i in range(n):
-        for lane in range(lanes):
-            v[i, lane] += kick[i, lane] * _net_force(g, body_force, i, lane)
-            z[i, lane] += dt * v[i, lane]
+        f[i] = reference.net_force(g, body_force, i)
+        v[i] += kick[i] * f[i]
+        z[i] += dt * v[i]
+    largest, at, area, previous = tracked[0], tracked[1], tracked[2], tracked[3]
+    arrived = arrival_step[0]
     for s in range(first + 1, stop + 1):
-        _forces(z, g, contact_length, k, k_wall, bottom)
+        wall = reference._forces(z, contact_length, k, k_wall, bottom, g)
         if s == stop:
             for i in range(n):
-                for lane in range(lanes):
-                    v[i, lane] += kick[i, lane] * _net_force(g, body_force, i, lane)
+                f[i] = reference.net_force(g, body_force, i)
+                v[i] += kick[i] * f[i]
         else:
             for i in range(n):
-                for lane in range(lanes):
-                    fi = _net_force(g, body_force, i, lane)
-                    v[i, lane] += kick[i, lane] * fi
-                    v[i, lane] += kick[i, lane] * fi
-                    z[i, lane] += dt * v[i, lane]
-        for lane in range(lanes):
-            wall = g[n, lane]
-            if wall > largest[lane]:
-                largest[lane], at[lane] = wall, s
-            x = wall - wall0[lane]
-            area[lane] += previous[lane] + x
-            if arrival_step[lane] < 0 and x >= level:
-                arrival_step[lane] = s
-                arrival_low[lane], arrival_high[lane] = previous[lane], x
-            previous[lane] = x
+                fi = reference.net_force(g, body_force, i)
+                f[i] = fi
+                v[i] += kick[i] * fi
+                v[i] += kick[i] * fi
+                z[i] += dt * v[i]
+        if wall > largest:
+            largest, at = wall, s
+        x = wall - wall0
+        area += previous + x
+        if arrived < 0 and x >= level:
+            arrived = s
+            tracked[4], tracked[5] = previous, x
+        previous = x
+    tracked[0], tracked[1], tracked[2], tracked[3] = largest, at, area, previous
+    arrival_step[0] = arrived
 
 
 @njit(cache=True, parallel=True)
-def _advance(z, v, g, kick, dt, contact_length, k, k_wall, bottom, body_force, first, stop,
-             level, wall0, largest, at, area, previous, arrival_step, arrival_low, arrival_high):
-    """_advance_block on every block (first axis of every array), the blocks over the cores."""
-    for b in prange(z.shape[0]):
-        _advance_block(z[b], v[b], g[b], kick[b], dt, contact_length[b], k[b], k_wall[b],
-                       bottom[b], body_force[b], first, stop, level, wall0[b], largest[b], at[b],
-                       area[b], previous[b], arrival_step[b], arrival_low[b], arrival_high[b])
+def _advance(z, v, f, g, kick, dt, contact_length, k, k_wall, bottom, body_force, first, stop,
+             level, wall0, tracked, arrival_step):
+    """_advance_chain on every chain (first axis of every array), the chains over the cores."""
+    for c in prange(z.shape[0]):
+        _advance_chain(z[c], v[c], f[c], g[c], kick[c], dt, contact_length[c], k[c], k_wall[c],
+                       bottom[c], body_force[c], first, stop, level, wall0[c], tracked[c],
+                       arrival_step[c])
 
 
 @njit(cache=True)
-def _initial_forces(z, g, contact_length, k, k_wall, bottom):
-    for b in range(z.shape[0]):
-        _forces(z[b], g[b], contact_length[b], k[b], k_wall[b], bottom[b])
+def _initial_forces(z, g, contact_length, k, k_wall, bottom, wall0):
+    for c in range(z.shape[0]):
+        wall0[c] = reference._forces(z[c], contact_length[c], k[c], k_wall[c], bottom[c], g[c])
 
 
 @dataclass(frozen=True, eq=False)
@@ -159,30 +141,13 @@ def _check(models) -> None:
                     "chains of the same length, timestep and duration: split the batch")
 
 
-def _blocks(values: list[np.ndarray], lanes: int) -> np.ndarray:
-    """Per-chain arrays (each of the same shape) as (blocks, *shape, lanes), chain innermost,
-    the last block padded with copies of the last chain."""
-    padded = values + [values[-1]] * (-len(values) % lanes)
-    stacked = np.stack(padded, axis=-1)  # (*shape, chains)
-    shape = stacked.shape[:-1]
-    blocks = stacked.reshape(*shape, -1, lanes)
-    return np.ascontiguousarray(np.moveaxis(blocks, -2, 0))
-
-
-def _chains(blocked: np.ndarray, count: int) -> np.ndarray:
-    """Inverse of _blocks: (chains, *shape), the padding dropped."""
-    moved = np.moveaxis(blocked, 0, -2)
-    return np.moveaxis(moved.reshape(*moved.shape[:-2], -1), -1, 0)[:count]
-
-
 def simulate(models: list[ChainModel], stop_time_s: float | None = None,
-             arrival_level_N: float = ARRIVAL_LEVEL_N, lanes: int = LANES,
-             threads: int | None = None) -> BatchRun:
+             arrival_level_N: float = ARRIVAL_LEVEL_N, threads: int | None = None) -> BatchRun:
     """Integrate every chain (velocity Verlet at the shared timestep) from its rest state with
     the striker at impact, over the scenes' duration or until stop_time_s (any positive time,
     e.g. 10 ms, the window of the first impact: with gravity the 0.47 g striker strikes again
-    after about 16 ms), rounded to whole steps; threads (default: numba's) cores share the
-    blocks of `lanes` chains."""
+    after about 16 ms), rounded to whole steps; `threads` cores (default: numba's) share the
+    chains."""
     models = list(models)
     _check(models)
     if arrival_level_N <= 0.0:
@@ -193,24 +158,23 @@ def simulate(models: list[ChainModel], stop_time_s: float | None = None,
     if steps < 1:
         raise ValueError(f"stop_time_s {stop_time_s} is shorter than one timestep ({dt} s)")
     n, count = models[0].n_bodies, len(models)
-    z = _blocks([m.position.copy() for m in models], lanes)
-    v = _blocks([m.velocity.copy() for m in models], lanes)
-    kick = _blocks([0.5 * 1.0 * dt / m.mass for m in models], lanes)  # as reference: 0.5 w dt / m
-    contact_length = _blocks([m.radius[:-1] + m.radius[1:] for m in models], lanes)
-    k = _blocks([m.contact_stiffness for m in models], lanes)
-    bottom = _blocks([np.array(m.radius[n - 1]) for m in models], lanes)
-    k_wall = _blocks([np.array(0.0 if m.wall is None else m.wall.stiffness) for m in models],
-                     lanes)
-    body_force = _blocks([np.zeros(n) if m.body_force() is None else m.body_force()
-                          for m in models], lanes)
-    g = np.zeros((z.shape[0], n + 1, lanes))
-    _initial_forces(z, g, contact_length, k, k_wall, bottom)
+    stack = lambda per_chain: np.ascontiguousarray([per_chain(m) for m in models])  # noqa: E731
+    z, v = stack(lambda m: m.position), stack(lambda m: m.velocity)  # copies: advanced in place
+    kick = stack(lambda m: 0.5 * 1.0 * dt / m.mass)  # as reference: 0.5 w dt / m, w = 1
+    contact_length = stack(lambda m: m.radius[:-1] + m.radius[1:])
+    k = stack(lambda m: m.contact_stiffness)
+    bottom = stack(lambda m: m.radius[n - 1])
+    # No wall: stiffness 0, whose hertz_force is exactly 0; no body forces: 0, whose addition
+    # changes no nonzero force. So one compiled version serves every mix of effects.
+    k_wall = stack(lambda m: 0.0 if m.wall is None else m.wall.stiffness)
+    body_force = stack(lambda m: np.zeros(n) if m.body_force() is None else m.body_force())
+    f, g = np.zeros((count, n)), np.zeros((count, n + 1))
+    wall0 = np.zeros(count)
+    _initial_forces(z, g, contact_length, k, k_wall, bottom, wall0)
     start_forces = g.copy()
-    wall0 = g[:, n, :].copy()
-    largest, at = wall0.copy(), np.zeros(wall0.shape, dtype=np.int64)
-    area, previous = np.zeros(wall0.shape), np.zeros(wall0.shape)
-    arrival_step = np.full(wall0.shape, -1, dtype=np.int64)
-    arrival_low, arrival_high = np.zeros(wall0.shape), np.zeros(wall0.shape)
+    tracked = np.zeros((count, 6))
+    tracked[:, 0] = wall0  # the peak starts at the wall force at t = 0, as reference's does
+    arrival_step = np.full((count, 1), -1, dtype=np.int64)
 
     before = numba.get_num_threads()
     if threads is not None:
@@ -220,25 +184,22 @@ def simulate(models: list[ChainModel], stop_time_s: float | None = None,
         while first < steps:
             stop = min(steps, first + CHUNK_STEPS)
             began = time.perf_counter()
-            _advance(z, v, g, kick, dt, contact_length, k, k_wall, bottom, body_force, first,
-                     stop, arrival_level_N, wall0, largest, at, area, previous, arrival_step,
-                     arrival_low, arrival_high)
+            _advance(z, v, f, g, kick, dt, contact_length, k, k_wall, bottom, body_force, first,
+                     stop, arrival_level_N, wall0, tracked, arrival_step)
             elapsed += time.perf_counter() - began
             first = stop
     finally:
         numba.set_num_threads(before)
 
-    wall0_c, largest_c, at_c = (_chains(a, count) for a in (wall0, largest, at))
-    step_c, low_c, high_c = (_chains(a, count) for a in (arrival_step, arrival_low, arrival_high))
+    largest, at = tracked[:, 0], tracked[:, 1].astype(np.int64)
     arrival = np.full(count, np.nan)
-    for i in np.flatnonzero(step_c >= 0):  # metrics._crossing's interpolation, on steps
-        t_before, t_at = (step_c[i] - 1) * dt, step_c[i] * dt
-        arrival[i] = t_before + (arrival_level_N - low_c[i]) / (high_c[i] - low_c[i]) * (t_at - t_before)
-    ends = _end_trajectories(models, _chains(z, count), _chains(v, count),
-                             _chains(start_forces, count), _chains(g, count), steps, dt,
-                             largest_c, at_c, elapsed)
-    return BatchRun(wall_peak_N=largest_c - wall0_c, wall_peak_time_s=at_c * dt,
-                    impulse_N_s=0.5 * dt * _chains(area, count), arrival_time_s=arrival,
+    for i in np.flatnonzero(arrival_step[:, 0] >= 0):  # metrics._crossing's interpolation, on steps
+        s, (low, high) = int(arrival_step[i, 0]), tracked[i, 4:6]
+        t_before, t_at = (s - 1) * dt, s * dt
+        arrival[i] = t_before + (arrival_level_N - low) / (high - low) * (t_at - t_before)
+    ends = _end_trajectories(models, z, v, start_forces, g, steps, dt, largest, at, elapsed)
+    return BatchRun(wall_peak_N=largest - wall0, wall_peak_time_s=at * dt,
+                    impulse_N_s=0.5 * dt * tracked[:, 2], arrival_time_s=arrival,
                     arrival_level_N=arrival_level_N, end_time_s=steps * dt, steps=steps,
                     timestep_s=dt, wall_clock_s=elapsed, end=ends)
 

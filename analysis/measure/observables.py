@@ -106,6 +106,14 @@ def signals(model: ChainModel, traj: Trajectory) -> pd.DataFrame:
     return pd.DataFrame(columns)
 
 
+def soft_energy(model: ChainModel, traj: Trajectory, material: str = "ptfe") -> np.ndarray:
+    """Energy held in all sections of the soft material, per sample (J): the sum of their
+    section energies (held_energy; zeros without such a section)."""
+    terms = _held_terms(model, traj)
+    held = [_held(terms, s.first_bead, s.last_bead) for s in model.sections if s.material == material]
+    return np.sum(held, axis=0) if held else np.zeros_like(traj.time_s)
+
+
 def soft_energy_fraction(model: ChainModel, table: pd.DataFrame, material: str = "ptfe"
                          ) -> np.ndarray:
     """Energy held in all sections of the soft material as a fraction of the striker's energy."""
