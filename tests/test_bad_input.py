@@ -222,12 +222,14 @@ def test_the_catalogue_has_at_least_sixty_cases():
 # Raise sites that a user cannot reach through the CLI, each with why (argparse's choices
 # guard the engine name; the step names are the CLI's own; DuplicateKey is caught by
 # schema.read_yaml and becomes an InputError; compare's check guards the pipeline's own files;
-# the package's __getattr__ (for analysis.__version__) answers other names as Python expects).
+# the package's __getattr__ (for analysis.__version__) answers other names as Python expects;
+# batch.simulate's checks guard its caller's own list of models, which no CLI command builds yet).
 INTERNAL_RAISES = {("analysis/__init__.py", "AttributeError"),
                    ("analysis/pipeline/steps.py", "ValueError"),
                    ("analysis/pipeline/dependencies.py", "KeyError"),
                    ("analysis/setup/schema.py", "DuplicateKey"),
-                   ("analysis/measure/compare.py", "ValueError")}
+                   ("analysis/measure/compare.py", "ValueError"),
+                   ("analysis/engines/batch.py", "ValueError")}
 # argparse.ArgumentTypeError: argparse hands it to cli._Parser.error, which prints one line
 # (test_cli.test_new_run_options_refuse_misuse_in_one_line checks --timestep banana).
 USER_FACING = {"InputError", "EngineError", "RunError", "KeyboardInterrupt",
