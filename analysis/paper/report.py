@@ -112,7 +112,9 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
         "figures": [figure(f, out) for f in figures],
         "not_evaluated": claims.not_evaluated(set(scenes)), "scenes": scenes,
         "ensembles": None if record is None else {
-            **record, "figure": figure(paths.ensembles_file(root, "bands.png"), out)},
+            **record, "figure": {**figure(paths.ensembles_file(root, "bands.png"), out),
+                                 "title": "ensembles: the bands of the wall force and the "
+                                          "trapped energy", "caption": caption("ensemble_bands")}},
         "provenance": provenance.record(*scene_files, paths.MATERIALS),
         "striker": {"drop_height_m": striker.drop_height or 0.0,
                     "velocity_m_s": striker.velocity},
