@@ -49,6 +49,7 @@ STUDIES = INPUTS / "studies"
 ACCURACY_STUDY = STUDIES / "accuracy.yaml"
 ENSEMBLE_STUDY = STUDIES / "ensembles.yaml"
 DISAGREEMENTS_STUDY = STUDIES / "disagreements.yaml"
+DESIGN_STUDY = STUDIES / "design.yaml"
 # The error model simulate --timestep auto uses: the accuracy study's fit, kept in the
 # repository (the study writes a fresh one to <root>/accuracy/error_model.json).
 ERROR_MODEL = STUDIES / "error_model.json"
@@ -186,3 +187,9 @@ def disagreement(root, study: str, ext: str = "json") -> Path:
     """A disagreement study's results (json) or figure (png, pdf)
     (analysis.paper.disagreements)."""
     return disagreements_dir(root) / f"{study}.{ext}"
+
+
+def design_dir(root) -> Path:
+    """The design search's results: design.json and the best arrangements' scene files
+    (analysis.paper.design)."""
+    return Path(root) / "design"
