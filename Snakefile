@@ -373,6 +373,28 @@ if DISAGREEMENTS:
             " > {log} 2>&1"
 
 
+rule design:
+    # `snakemake design` (not in rule all): the design search of inputs/studies/design.yaml,
+    # solitary loading (analysis.paper.design); the best arrangements as scene files.
+    input:
+        config="inputs/studies/design.yaml",
+        # the base scene the study names (read only when this rule runs)
+        scene=lambda wildcards: paths.scene_file(
+            load_validated("inputs/studies/design.yaml", "design.schema.json")["base_scene"],
+            "inputs/scenes",
+        ),
+        materials="inputs/materials.yaml",
+        code=step_files("design"),
+    output:
+        record=paths.design_dir(R) / "design.json",
+    log:
+        paths.log(R, "design"),
+    conda:
+        ENV
+    shell:
+        "python -m analysis design --config {input.config} --out-dir results/design > {log} 2>&1"
+
+
 rule report:
     input:
         disagreements=[

@@ -109,6 +109,10 @@ def _disagreements(args):
     print(json.dumps(steps.disagreements(args.config, args.results, args.studies)))
 
 
+def _design(args):
+    steps.design(args.config, args.out_dir, args.threads)
+
+
 def _report(args):
     steps.report(args.results, args.scenes, args.figures, args.out, args.scenes_dir)
 
@@ -332,6 +336,17 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                      help="results root: writes DIR/disagreements/<study>.json, .png, .pdf")
     dis.add_argument("--studies", nargs="+", metavar="NAME",
                      help="only these studies (top-level keys of --config; default: all)")
+
+    des = command("design", _design, "the design search (solitary loading): every block "
+                  "arrangement of the inventory up to a number of blocks, simulated annealing "
+                  "over all bead orders, the best written as scene files and re-run",
+                  scene=False)
+    des.add_argument("--config", default=str(paths.DESIGN_STUDY), metavar="FILE",
+                     help="the design study (YAML)")
+    des.add_argument("--out-dir", default=str(paths.design_dir("results")), metavar="DIR",
+                     help="folder for design.json and the best scenes design_NN.yaml")
+    des.add_argument("--threads", type=int, metavar="N",
+                     help="cores for the batched kernel (default: numba's, all of them)")
 
     acc = command("accuracy-scene", _accuracy_scene,
                   "accuracy study of one scene: its runs against the converged answer")

@@ -10,6 +10,7 @@ call, one function per command.
     disagreements  : each disagreement with the paper examined (its study's runs, figure)
     ensembles      : the chaotic scenes as ensembles in both engines; their claims decided on them
     claims_timestep: every claim at its scenes' timesteps and at half of them
+    design         : the design search (solitary): arrangements of an inventory, the best as scenes
     summary_figures, report, calibrate
     integrate, render, run_lammps, parse, signals, compare, scene_figures: the single steps,
                    for use by hand (e.g. to inspect a rendered LAMMPS input)
@@ -579,6 +580,22 @@ def disagreements(config_path, results, studies=None, scenes_dir=paths.SCENES) -
     progress.note(f"disagreements: {len(names)} studies in {time.perf_counter() - began:.3g} s "
                   "(with their figures)")
     return times
+
+
+def design(config_path, out_dir, threads: int | None = None) -> dict:
+    """The design search (analysis.paper.design): out_dir/design.json (with provenance) and
+    the best arrangements as scene files out_dir/design_NN.yaml; returns the record."""
+    from analysis import progress, provenance
+    from analysis.paper import design as search
+    config = search.load_config(config_path)
+    record = search.study(config, out_dir, threads)
+    record["provenance"] = provenance.record(config_path, paths.MATERIALS, config["base"].path)
+    write_json(Path(out_dir) / "design.json", record)
+    best = record["best"][0]
+    progress.note(f"design: {record['candidates_simulated']} candidates in "
+                  f"{record['wall_clock_s']:.3g} s; best {best['arrangement']} "
+                  f"wall peak {best['wall_peak_N']:.4g} N; verified: {record['verified']}")
+    return record
 
 
 def calibrate(scene_path, target_wall_peak: float) -> tuple[float, float]:
