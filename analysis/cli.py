@@ -214,6 +214,9 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                             f"yoshida4 (fourth-order triple jump), adaptive (DOP853 with contact "
                             f"events){help}")
 
+    def scene_names(c, help="scene names (file stems)"):
+        c.add_argument("--scenes", nargs="+", required=True, metavar="NAME", help=help)
+
     sim = command("simulate", _simulate, "run one scene in one engine, write signals and summary",
                   run_options=True, auto=True)
     sim.add_argument("--engine", choices=ENGINES, default="reference",
@@ -303,8 +306,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                            "lists the figure)")
     rep = command("report", _report, "claims table and cross-code report", scene=False)
     rep.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
-    rep.add_argument("--scenes", nargs="+", required=True, metavar="NAME",
-                     help="scene names (file stems)")
+    scene_names(rep)
     rep.add_argument("--figures", nargs="*", default=[], metavar="FILE",
                      help="figure files the report links to (default: none)")
     rep.add_argument("--out", required=True, metavar="FILE",
@@ -315,16 +317,14 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                   "realisations in both engines, and the claims that use them decided on the "
                   "ensembles", scene=False)
     ens.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
-    ens.add_argument("--scenes", nargs="+", required=True, metavar="NAME",
-                     help="scene names (file stems): those whose comparison says chaotic are run")
+    scene_names(ens, "scene names (file stems): those whose comparison says chaotic are run")
     ens.add_argument("--config", default=str(paths.ENSEMBLE_STUDY), metavar="FILE",
                      help="the ensembles' configuration (YAML)")
     ens.add_argument("--out-dir", required=True, metavar="DIR",
                      help="folder for ensembles.json and the bands figure")
     ct = command("claims-timestep", _claims_timestep, "every claim at its scenes' timesteps and "
                  "at half of them (reference): how much each owes to the timestep", scene=False)
-    ct.add_argument("--scenes", nargs="+", required=True, metavar="NAME",
-                    help="scene names (file stems)")
+    scene_names(ct)
     ct.add_argument("--out", required=True, metavar="FILE", help="the checks (.json)")
 
     dis = command("disagreements", _disagreements, "each claim that disagrees with the paper, "
@@ -358,8 +358,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                      help="the scene's converged answer (JSON)")
     accs = command("accuracy", _accuracy, "accuracy study across scenes: table, error model, "
                    "figures", scene=False)
-    accs.add_argument("--scenes", nargs="+", required=True, metavar="NAME",
-                      help="scene names (file stems)")
+    scene_names(accs)
     accs.add_argument("--config", default=str(paths.ACCURACY_STUDY), metavar="FILE",
                       help="accuracy study (YAML)")
     accs.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
