@@ -129,11 +129,7 @@ def _hertz_energy(stiffness: float, overlap: str) -> str:
     """LAMMPS formula of a zero-tension Hertz contact's elastic energy 2/5 k max(d, 0)^(5/2),
     with max(d, 0) written as (|d| + d)/2 (exact; LAMMPS' formulas have no max of two
     numbers) and the constant 2/5 k / 2^(5/2) folded."""
-    return f"{_full(0.4 * stiffness * 2.0 ** -2.5)}*(abs({overlap})+({overlap}))^2.5"
-
-
-def _full(x: float) -> str:
-    return f"{float(x):.17g}"
+    return f"{templating.full(0.4 * stiffness * 2.0 ** -2.5)}*(abs({overlap})+({overlap}))^2.5"
 
 
 def thermo_context(model: ChainModel, lines: int = THERMO_LINES) -> dict:
@@ -145,18 +141,19 @@ def thermo_context(model: ChainModel, lines: int = THERMO_LINES) -> dict:
     r, z = model.radius, model.position
     terms = []
     if model.n_bodies - 1 <= ELASTIC_MAX_CONTACTS:
-        terms = [_hertz_energy(k, f"{_full(r[c] + r[c + 1])}-z[{atom_id(c)}]+z[{atom_id(c + 1)}]")
+        full = templating.full
+        terms = [_hertz_energy(k, f"{full(r[c] + r[c + 1])}-z[{atom_id(c)}]+z[{atom_id(c + 1)}]")
                  for c, k in enumerate(model.contact_stiffness)]
         if model.wall is not None:
             body = model.wall.body
-            terms.append(_hertz_energy(model.wall.stiffness, f"{_full(r[body])}-z[{atom_id(body)}]"))
+            terms.append(_hertz_energy(model.wall.stiffness, f"{full(r[body])}-z[{atom_id(body)}]"))
     chunks = [" + ".join(terms[i:i + ELASTIC_TERMS_PER_VARIABLE])
               for i in range(0, len(terms), ELASTIC_TERMS_PER_VARIABLE)]
     body_force = model.body_force()
     fixes = [e.lammps_context(atom_id)["fix"] for e in model.effects if e.kind == "body_force"]
     # the fixes' scalars at the initial positions: -(f . z0) summed
     offset = 0.0 if body_force is None else float(-(body_force * z).sum())
-    potential = "+".join(f"f_{f}" for f in fixes) + f"-({_full(offset)})" if fixes else "0.0"
+    potential = "+".join(f"f_{f}" for f in fixes) + f"-({templating.full(offset)})" if fixes else "0.0"
     elastic = "+".join(f"v_elastic_{i}" for i in range(1, len(chunks) + 1))
     steps = model.scene.run.steps
     every = max(steps // lines, min(THERMO_MIN_STEPS, steps), 1)
