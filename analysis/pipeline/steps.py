@@ -526,6 +526,20 @@ def lammps_in_scratch(model):
         return run_lammps_engine(model, Path(tmp) / "run")
 
 
+def _check_ensemble_cost(scenes: dict, names: list[str], config: dict, config_path,
+                         max_hours: float = MAX_HOURS) -> None:
+    """Refuse ensembles estimated (analysis.engines.cost) to take longer than max_hours."""
+    from analysis.engines import cost
+    from analysis.errors import InputError
+    hours = sum(config["realisations"] * cost.seconds(scenes[n], "reference")
+                + config["lammps_realisations"] * cost.seconds(scenes[n], "lammps")
+                for n in names) / 3600.0
+    if hours > max_hours:
+        raise InputError(config_path, "realisations", f"the ensembles of {len(names)} scenes "
+                         f"would take about {hours:.3g} h, over the limit of {max_hours:g} h",
+                         "give fewer realisations or lammps_realisations")
+
+
 def ensembles(results, scene_names, config_path, out_dir, scenes_dir=paths.SCENES) -> dict:
     """The ensembles of the chaotic scenes (those whose comparison says chaotic) and of the
     scenes of the claims that use them (analysis.paper.ensembles): ensembles.json and the
@@ -539,6 +553,8 @@ def ensembles(results, scene_names, config_path, out_dir, scenes_dir=paths.SCENE
     comparisons = {n: runs.comparison(n) for n in scene_names}
     chaotic = {n for n, c in comparisons.items() if c["chaotic"]}
     scenes = {n: load_scene(paths.scene_file(n, scenes_dir)) for n in scene_names}
+    _check_ensemble_cost(scenes, study.ensemble_scenes(chaotic, set(scenes))[0], config,
+                         config_path)
     record, bands = study.study(scenes, chaotic, config, lammps=lammps_in_scratch)
     out_dir = Path(out_dir)
     write_json(out_dir / "ensembles.json", record)
