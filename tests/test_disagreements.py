@@ -71,6 +71,8 @@ def test_the_formula_force_inverts_nesterenkos_formula():
 def test_gravitys_effect_on_the_wall_peak_shrinks_as_the_striker_energy_grows():
     result = disagreements.gravity(TINY["gravity"])
     change = [abs(p["wall_peak_change"]) for p in result["points"]]
+    # pytest's default 1e-6: log-spaced factors (3 from 0.3 to 30, and the paper's 1.0) differ
+    # from their decimal values by round-off of the powers only
     assert [p["energy_factor"] for p in result["points"]] == pytest.approx([0.3, 1.0, 3.0, 30.0])
     assert change == sorted(change, reverse=True) and change[-1] < change[0]
     # The paper's energy is the claims table's comparison, verdict included.
@@ -115,11 +117,12 @@ def test_the_claims_own_reading_of_alternating_is_the_claims_scene():
 
 def test_interpolation_and_onset_on_known_curves():
     xs = [1.0, 2.0, 4.0, 8.0]
-    # a power law is a straight line in log-log: interpolation is exact
+    # a power law is a straight line in log-log: interpolation is exact (1e-12: round-off of
+    # the logarithms and powers)
     assert disagreements.interpolated(xs, [x ** (1 / 6) for x in xs], 3.0 ** (1 / 6)) == \
         pytest.approx(3.0, rel=1e-12)
     assert disagreements.interpolated(xs, [1.0, 2.0, 3.0, 4.0], 10.0) is None
-    # |change| 0.2 at x = 2, 0.05 at x = 4: 0.1 two thirds of the way in log x
+    # |change| 0.2 at x = 2, 0.05 at x = 4: 0.1 two thirds of the way in log x (1e-12: as above)
     assert disagreements.weak_from(xs, [-0.3, -0.2, -0.05, -0.01], 0.1) == \
         pytest.approx(2.0 ** (5 / 3), rel=1e-12)
     assert disagreements.weak_from(xs, [0.01] * 4, 0.1) == 1.0
