@@ -14,10 +14,10 @@ from analysis import paths
 from analysis.engines.trajectory import ENGINES
 from analysis.errors import InputError
 from analysis.measure.compare import PERTURBATION
-from analysis.paper.accuracy_figures import FIGURES as ACCURACY_FIGURE_NAMES
-from analysis.paper.captions import caption as figure_caption
-from analysis.paper import design
-from analysis.paper.disagreements import study_scenes
+from analysis.studies.accuracy.figures import FIGURES as ACCURACY_FIGURE_NAMES
+from analysis.captions import caption as figure_caption
+from analysis.studies.design import space as design
+from analysis.studies.disagreements.study import study_scenes
 from analysis.pipeline.dependencies import module_files, step_files
 from analysis.setup.scenes import figure_scenes
 from analysis.setup.schema import load_validated, validate
@@ -256,7 +256,7 @@ rule summary_figures:
 
 rule accuracy_scene:
     # One scene of the accuracy study: every method over the timestep sweep, against the
-    # scene's converged answer (analysis.pipeline.accuracy_study).
+    # scene's converged answer (analysis.studies.accuracy.study).
     input:
         scene=SCENE,
         config=STUDY_FILE,
@@ -372,7 +372,7 @@ if DISAGREEMENTS:
 
     rule disagreements:
         # `snakemake disagreements`: each claims-table row that disagrees with the paper,
-        # examined by reference runs of its claim's scenes (analysis.paper.disagreements).
+        # examined by reference runs of its claim's scenes (analysis.studies.disagreements.study).
         input:
             config=DISAGREEMENTS_FILE,
             scenes=[SCENE.format(scene=s) for s in study_scenes()],
@@ -401,7 +401,7 @@ if DESIGN_JOBS:
 
     rule design_job:
         # One job of the design search (inputs/studies/design.yaml): an exhaustive batch of
-        # arrangements or an annealing start of one loading (analysis.paper.design_search).
+        # arrangements or an annealing start of one loading (analysis.studies.design.search).
         input:
             config=DESIGN_FILE,
             studies=DESIGN_INPUTS,
@@ -462,7 +462,7 @@ if DESIGN_JOBS:
 
     rule design:
         # `snakemake design` (not in rule all): the search, its best scenes and the yardsticks
-        # run in both engines by the rules above, ranked (analysis.paper.design_results).
+        # run in both engines by the rules above, ranked (analysis.studies.design.results).
         input:
             config=DESIGN_FILE,
             search=paths.design_dir(R) / "search.json",

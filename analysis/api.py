@@ -1,38 +1,33 @@
-"""The Python API: a scene file in, one engine's run out; and the two sources of runs.
+"""The Python API: a scene in, one engine's checked run out; and the two sources of runs.
 
     from analysis.api import simulate
     run = simulate("inputs/scenes/double_container_solitary.yaml")   # reference engine
-    run.signals["wall_N"].max(), run.model.n_beads, run.trajectory.contact_force_N.shape
+    run.summary["wall_peak_N"], run.warnings, run.model.n_beads, run.signals["wall_N"].max()
+    simulate("my_scene.yaml", engine="lammps", timestep="auto", tolerance=1e-5)
 
 ``Results(root)`` reads a finished pipeline results folder back, ``MemoryRuns`` holds runs
 made in memory; both are what analysis.paper.claims.evaluate and the figures take. For the
-pieces: analysis.setup.scenes.load, analysis.model.chain.build, analysis.measure.observables.
+pieces: analysis.setup.scenes.load, analysis.model.chain.build, analysis.measure.observables,
+and the run layer, analysis.runner.
 """
 
-import tempfile
-from pathlib import Path
-
-from analysis.measure import observables
+from analysis import runner
 from analysis.measure.runs import MemoryRuns, Run
-from analysis.model import chain
-from analysis.pipeline import steps
-from analysis.pipeline.results import Results
+from analysis.measure.results import Results
 
 __all__ = ["MemoryRuns", "Results", "Run", "simulate"]
 
 
-def simulate(scene, engine: str = "reference", workdir=None, timestep=None, duration=None) -> Run:
-    """Run a scene (a path, or a Scene of analysis.setup.scenes) in one engine, in memory.
+def simulate(scene, engine: str = "reference", workdir=None, timestep=None, duration=None,
+             tolerance: float | None = None, integrator: str = "verlet",
+             max_hours: float = runner.MAX_HOURS) -> Run:
+    """Run a scene (a path, or a Scene of analysis.setup.scenes) in one engine, in memory,
+    through the same guards, health checks and warnings as the command line's simulate
+    (analysis.runner.simulate). timestep: a time in s, "auto" (the largest the accuracy
+    study's error model gives for the wall-peak tolerance, checked on the scene) or None
+    (the scene's). The Run carries its summary: the wall peak over every step, the
+    predictability horizon, the timestep's choice and the warnings.
 
     LAMMPS writes its files into workdir (a temporary folder, removed after, if None)."""
-    if isinstance(scene, str | Path):
-        scene = steps.load_scene(scene, timestep, duration)
-    elif timestep is not None or duration is not None:
-        scene = scene.with_run(timestep=timestep, duration=duration)
-    model = chain.build(scene)
-    if engine == "lammps" and workdir is None:
-        with tempfile.TemporaryDirectory() as tmp:
-            traj = steps.run_engine(model, engine, Path(tmp))
-    else:
-        traj = steps.run_engine(model, engine, workdir)
-    return Run(model, traj, observables.signals(model, traj))
+    return runner.simulate(scene, engine, workdir, timestep, duration, max_hours, integrator,
+                           tolerance)

@@ -15,7 +15,7 @@ import signal
 import sys
 import textwrap
 
-from analysis import paths
+from analysis import paths, runner
 from analysis.engines.trajectory import ENGINES, INTEGRATORS
 from analysis.errors import EngineError, InputError, RunError
 from analysis.pipeline import steps
@@ -35,7 +35,7 @@ def _run(args) -> dict:
 
 def _timestep(text: str) -> float | str:
     """--timestep of simulate: a time in s, or 'auto'."""
-    if text == steps.AUTO:
+    if text == runner.AUTO:
         return text
     try:
         return float(text)
@@ -252,12 +252,12 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                           "only once the run is complete)")
     sim.add_argument("--tolerance", type=float, metavar="REL",
                      help="with --timestep auto: the wall peak's relative error to meet "
-                          f"(default: {steps.TOLERANCE:g})")
+                          f"(default: {runner.TOLERANCE:g})")
     sim.add_argument("--signals-only", action="store_true",
                      help="reference: keep the signals and summary, not the trajectory (memory "
                           "follows the output, not the chain's length)")
     sim.add_argument("--keep-dumps", action="store_true", help=KEEP_DUMPS)
-    sim.add_argument("--max-hours", type=float, default=steps.MAX_HOURS, metavar="H",
+    sim.add_argument("--max-hours", type=float, default=runner.MAX_HOURS, metavar="H",
                      help="refuse a run estimated to take longer, in hours")
 
     ref = command("reference-run", _reference_run, "the pipeline's reference run: trajectory, "

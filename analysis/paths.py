@@ -149,7 +149,7 @@ def claims_timestep(root) -> Path:
 
 
 def ensembles_file(root, name: str) -> Path:
-    """A file of the ensembles (analysis.paper.ensembles): ensembles.json, bands.png|.pdf."""
+    """A file of the ensembles (analysis.studies.ensembles.study): ensembles.json, bands.png|.pdf."""
     return Path(root) / "ensembles" / name
 
 
@@ -185,12 +185,12 @@ def disagreements_dir(root) -> Path:
 
 def disagreement(root, study: str, ext: str = "json") -> Path:
     """A disagreement study's results (json) or figure (png, pdf)
-    (analysis.paper.disagreements)."""
+    (analysis.studies.disagreements.study)."""
     return disagreements_dir(root) / f"{study}.{ext}"
 
 
 def design_dir(root) -> Path:
-    """The design study's results (analysis.paper.design): its jobs' parts, search.json, the
+    """The design study's results (analysis.studies.design.space): its jobs' parts, search.json, the
     written scenes, the ensembles, ranking.csv and design.json."""
     return Path(root) / "design"
 

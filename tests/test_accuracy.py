@@ -166,7 +166,7 @@ def test_a_study_the_schema_accepts_but_cannot_run_is_a_one_line_error(tmp_path,
 
     from analysis import paths
     from analysis.errors import InputError
-    from analysis.pipeline import accuracy_study
+    from analysis.studies.accuracy import study as accuracy_study
     config = {**yaml.safe_load(paths.ACCURACY_STUDY.read_text()), **change}
     path = tmp_path / "study.yaml"
     path.write_text(yaml.safe_dump(config))

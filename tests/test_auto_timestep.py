@@ -6,6 +6,7 @@ import json
 
 import pytest
 
+from analysis import runner
 from analysis.engines import adaptive, reference
 from analysis.measure import observables
 from analysis.model import chain
@@ -51,7 +52,7 @@ def _peak(scene) -> float:
 @pytest.mark.parametrize("name", sorted(UNSEEN))
 def test_auto_timestep_meets_the_tolerance_without_wasting_steps(tmp_path, name):
     path = write_scene(tmp_path, UNSEEN[name])
-    summary = steps.simulate(path, "reference", tmp_path / "out", timestep=steps.AUTO,
+    summary = steps.simulate(path, "reference", tmp_path / "out", timestep=runner.AUTO,
                              tolerance=TOLERANCE)
     assert summary["verified"] and summary["tolerance"] == TOLERANCE
     assert summary["estimated_wall_peak_rel_error"] <= TOLERANCE

@@ -225,7 +225,7 @@ def test_the_catalogue_has_at_least_sixty_cases():
 # the package's __getattr__ (for analysis.__version__) answers other names as Python expects;
 # batch.simulate's checks guard its caller's own list of models, which no CLI command builds yet).
 INTERNAL_RAISES = {("analysis/__init__.py", "AttributeError"),
-                   ("analysis/pipeline/steps.py", "ValueError"),
+                   ("analysis/runner.py", "ValueError"),
                    ("analysis/pipeline/dependencies.py", "KeyError"),
                    ("analysis/setup/schema.py", "DuplicateKey"),
                    ("analysis/measure/compare.py", "ValueError"),

@@ -1,4 +1,4 @@
-"""The design search (analysis.paper.design, design_search): its exhaustive space is the
+"""The design search (analysis.studies.design.space, design_search): its exhaustive space is the
 closed form's and its jobs split it exactly, every candidate keeps steel on the wall, a
 written scene re-runs to the search's values, an ensemble loading judges common draws, the
 annealing is reproducible, and a bad study file is one line naming the file and the key."""
@@ -16,9 +16,10 @@ from analysis import paths
 from analysis.engines import reference
 from analysis.errors import InputError
 from analysis.measure import observables
-from analysis.paper import design, design_search
 from analysis.pipeline import steps
 from analysis.setup import scenes
+from analysis.studies.design import search as design_search
+from analysis.studies.design import space as design
 
 # A tiny study: 6 steel + 3 PTFE, a 1 ms window (the wave reaches the wall of 9 beads in
 # ~0.2 ms), few annealing steps, a 4-realisation shock: seconds, not minutes.

@@ -1,4 +1,4 @@
-"""The disagreement studies (analysis.paper.disagreements): their measurements on cases with
+"""The disagreement studies (analysis.studies.disagreements.study): their measurements on cases with
 known answers, their conclusions written from the numbers, their configuration's errors, and
 the report section they fill."""
 
@@ -16,8 +16,11 @@ from analysis.engines import reference
 from analysis.errors import InputError
 from analysis.measure import compare, observables
 from analysis.measure.runs import MemoryRuns
-from analysis.paper import claims, disagreements, disagreements_report, report
+from analysis.paper import claims
 from analysis.pipeline import steps
+from analysis.report import document as report
+from analysis.studies.disagreements import report as disagreements_report
+from analysis.studies.disagreements import study as disagreements
 from analysis.templating import render
 
 CONFIG = yaml.safe_load(paths.DISAGREEMENTS_STUDY.read_text())

@@ -19,7 +19,7 @@ from analysis.measure import observables
 from analysis.model import chain
 from analysis.paper.calibration import restitution
 from analysis.paths import REPO
-from analysis.pipeline.steps import run_engine
+from analysis.runner import run_engine
 from analysis.setup import scenes
 from tests.helpers import BEAD_D, MASS, E, run_cli
 
@@ -162,7 +162,8 @@ def test_calibrate_dissipation_prints_the_scenes_coefficient():
 
 def test_report_rows_damped_column_and_paragraph():
     from analysis.measure.runs import MemoryRuns
-    from analysis.paper import claims, dissipation_report
+    from analysis.paper import claims
+    from analysis.studies.dissipation import report as dissipation_report
     runs = MemoryRuns()
     names = [s.removesuffix("_damped") for s in DAMPED_SCENES] + DAMPED_SCENES
     for name in names:

@@ -1,4 +1,4 @@
-"""Ensembles of the chaotic scenes (analysis.paper.ensembles): reproducible draws of the
+"""Ensembles of the chaotic scenes (analysis.studies.ensembles.study): reproducible draws of the
 stated size, the scenes and claims they cover, and claims decided on the fraction of
 realisations in which they hold."""
 
@@ -8,9 +8,10 @@ import pytest
 from analysis import paths
 from analysis.errors import InputError
 from analysis.model import chain
-from analysis.paper import claims, ensembles
+from analysis.paper import claims
 from analysis.setup import scenes
 from analysis.setup.schema import load_validated
+from analysis.studies.ensembles import study as ensembles
 
 CONFIG = load_validated(paths.ENSEMBLE_STUDY, "ensembles.schema.json")
 PAPER = {p.stem for p in paths.SCENES.glob("*.yaml")}

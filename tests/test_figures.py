@@ -12,6 +12,7 @@ from analysis.errors import InputError
 from analysis.measure.runs import MemoryRuns
 from analysis.paper import claims, figures
 from analysis.paths import SCENES, SCHEMAS
+from analysis.plots import scene, style
 from analysis.setup import scenes
 from tests.helpers import scene_data, write_scene
 
@@ -80,25 +81,25 @@ def test_the_papers_wall_peaks_are_chained_from_its_ratio_claims():
                                         ([0.3, 0.03], [0.0, 0.0])])
 def test_stack_offsets_are_round_keep_curves_apart_and_carry_a_round_scale_bar(rises, dips):
     curves = [np.array([0.0, r, -d]) for r, d in zip(rises, dips, strict=True)]
-    bar, spacing = figures.stack_spacing(curves)
+    bar, spacing = scene.stack_spacing(curves)
     needed = max(rises[1:]) + max(dips[:-1])  # the top curve alone may rise past its gap
     # 10 % headroom plus at most a third for rounding up to a whole number of round units
     assert needed < spacing <= 1.1 * 4 / 3 * needed
     digits = 1 - int(np.floor(np.log10(spacing)))
     assert round(spacing, digits) == spacing  # two significant digits at most
-    assert figures.round_down(bar) == bar and spacing / 5 < bar <= spacing / 2
+    assert style.round_down(bar) == bar and spacing / 5 < bar <= spacing / 2
 
 
 def test_the_zoom_ends_at_the_horizon_or_when_the_signals_fall_quiet():
     t = np.linspace(0.0, 10e-3, 10001)
     busy = np.sin(t * 1e4)
     quiet_after_2ms = np.where(t < 2e-3, busy, 0.0)
-    assert figures.zoom_end(t, [busy], horizon=2.5e-3) == 2.5e-3
+    assert scene.zoom_end(t, [busy], horizon=2.5e-3) == 2.5e-3
     # the last loud sample is within a sample (1 µs) of where the signal stops
-    assert figures.zoom_end(t, [quiet_after_2ms], horizon=None) == pytest.approx(2e-3, abs=2e-6)
-    assert figures.zoom_end(t, [quiet_after_2ms], horizon=4e-3) == pytest.approx(2e-3, abs=2e-6)
-    assert figures.zoom_end(t, [busy], horizon=None) is None  # busy to the end: no zoom
-    assert figures.zoom_end(t, [busy], horizon=9e-3) is None  # horizon near the end: no zoom
+    assert scene.zoom_end(t, [quiet_after_2ms], horizon=None) == pytest.approx(2e-3, abs=2e-6)
+    assert scene.zoom_end(t, [quiet_after_2ms], horizon=4e-3) == pytest.approx(2e-3, abs=2e-6)
+    assert scene.zoom_end(t, [busy], horizon=None) is None  # busy to the end: no zoom
+    assert scene.zoom_end(t, [busy], horizon=9e-3) is None  # horizon near the end: no zoom
 
 
 def test_every_figure_draws_any_scenes_it_is_given(make_model, tmp_path):
@@ -111,8 +112,8 @@ def test_every_figure_draws_any_scenes_it_is_given(make_model, tmp_path):
         runs.add(model, traj)
         runs.add(model, replace(traj, engine="lammps"))
     names = list(runs.models)
-    made = [*figures.force_stack(runs, names[0], tmp_path / "forces", horizon=5e-5),
-            *figures.space_time(runs, names[0], tmp_path / "space_time"),
+    made = [*scene.force_stack(runs, names[0], tmp_path / "forces", horizon=5e-5),
+            *scene.space_time(runs, names[0], tmp_path / "space_time"),
             *figures.summary_figure(runs, "wall_forces", tmp_path / "wall_forces", names),
             *figures.summary_figure(runs, "soft_energy", tmp_path / "soft_energy", names)]
     assert len(made) == 6  # two scene PNGs, two summary figures in PNG and PDF

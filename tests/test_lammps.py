@@ -14,7 +14,7 @@ from analysis.errors import EngineError
 from analysis.measure import observables
 from analysis.model import chain, hertz
 from analysis.paths import REPO
-from analysis.pipeline.steps import run_engine
+from analysis.runner import run_engine
 from analysis.setup import scenes
 from tests.helpers import analytic, two_sphere_collision
 

@@ -6,9 +6,10 @@ from pathlib import Path
 
 from analysis.paths import REPO
 
-ROOMS = ["setup", "model", "engines", "measure", "paper", "pipeline"]  # in the order data flows
+ROOMS = ["setup", "model", "engines", "measure", "runner", "plots", "paper", "studies", "report",
+         "pipeline"]  # in the order data flows
 # importable anywhere; they import only base modules
-BASE = {"errors", "files", "paths", "progress", "provenance", "templating"}
+BASE = {"captions", "errors", "files", "paths", "progress", "provenance", "templating"}
 ENTRY = {"__main__", "cli", "api"}                 # the front doors: may import anything
 
 
@@ -81,3 +82,66 @@ def test_layer_check_catches_upward_and_base_imports(tmp_path):
     found = violations([("analysis.measure.up", upward), ("analysis.files", base)])
     assert "analysis.measure.up imports analysis.paper.claims" in found
     assert "analysis.files imports analysis.setup.scenes" in found
+
+
+def import_graph(items) -> dict[str, set[str]]:
+    """module -> the project modules it imports (module- or function-level), as modules."""
+    known = {m for m, _ in items}
+    graph = {}
+    for module, path in items:
+        targets = set()
+        for name in imports(path):
+            while name not in known and "." in name:
+                name = name.rsplit(".", 1)[0]
+            if name in known and name != module:
+                targets.add(name)
+        graph[module] = targets
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Every import loop of the graph, each as the modules around it (Tarjan's strongly
+    connected components of more than one module)."""
+    index, low, stack, on, found, counter = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                found.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return found
+
+
+def test_no_module_imports_itself_through_others():
+    """No import loop, function-level imports included (a package's __init__ is its own
+    module: analysis imports nothing but the base)."""
+    assert cycles(import_graph(list(modules()))) == []
+
+
+def test_the_loop_check_can_fail():
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+def test_the_api_stands_on_the_run_layer_not_the_pipeline():
+    assert not {m for m in imports(REPO / "analysis/api.py")
+                if m.startswith("analysis.pipeline")}

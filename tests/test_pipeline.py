@@ -21,7 +21,7 @@ def _runs_planned() -> int:
     """The scenes a full plan runs: the paper's, and the design study's written scenes when
     its results exist (the report then has a design section, so the plan includes them)."""
     from analysis import paths
-    from analysis.paper import design
+    from analysis.studies.design import space as design
     if not (paths.design_dir(REPO / "results") / "design.json").is_file():
         return N_SCENES
     return N_SCENES + sum(map(len, design.written_names(design.load_config()).values()))

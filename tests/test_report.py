@@ -7,8 +7,8 @@ from dataclasses import replace
 from analysis.engines import reference
 from analysis.measure import compare, observables
 from analysis.measure.runs import MemoryRuns
-from analysis.paper import report
 from analysis.pipeline.steps import write_signals
+from analysis.report import document as report
 
 
 class Runs(MemoryRuns):

@@ -1,7 +1,7 @@
 """What the paper's side measures: one engine's ``Run`` of a scene, and any ``RunSource``.
 
 A run source answers ``model(scene)``, ``trajectory(scene, engine)`` and
-``signals(scene, engine)``: a results folder (analysis.pipeline.results.Results) or runs
+``signals(scene, engine)``: a results folder (analysis.measure.results.Results) or runs
 held in memory (``MemoryRuns``), so claims and figures work on either.
 """
 
@@ -24,11 +24,18 @@ class RunSource(Protocol):
 
 @dataclass(frozen=True)
 class Run:
-    """One engine's run of one scene."""
+    """One engine's run of one scene; a checked run (analysis.runner) carries its summary
+    (observables.summary, the predictability horizon, the timestep's choice, the warnings).
+    A run reduced to its signals as it went keeps no trajectory (None)."""
 
     model: ChainModel
-    trajectory: Trajectory
+    trajectory: Trajectory | None
     signals: pd.DataFrame
+    summary: dict | None = None
+
+    @property
+    def warnings(self) -> list[str]:
+        return [] if self.summary is None else self.summary["warnings"]
 
     @property
     def time(self) -> np.ndarray:

@@ -1,1 +1,2 @@
-"""The paper's side: its claims as data, the drop-height calibration, figures and report."""
+"""The paper's side: its claims as data, the drop-height and dissipation calibrations, the
+claims at half their timesteps, and the figures across the paper's scenes."""

@@ -1,279 +1,39 @@
-"""Figures (matplotlib, PNG and PDF): force-time stacks in the style of the paper's figures
-1 and 2, space-time maps of the contact forces, and the figures across scenes
-(SUMMARY_FIGURES: soft-section energies; wall forces beside the paper's wall peaks).
+"""The figures across the paper's scenes (SUMMARY_FIGURES: soft-section energies; wall forces
+beside the paper's wall peaks; elastic beside damped), in the project's style
+(analysis.plots.style).
 
 A figure across scenes shows the scenes whose scene files list it in their ``figures`` key
 (analysis.setup.scenes.figure_scenes), so a new scene joins one by its own file.
-
-Stacks read as the paper's: each curve is a force above its static value, shifted by a round
-force per curve, with a scale bar in place of y ticks. Where both codes are drawn, LAMMPS is
-a wide pale band and the reference a thin black line over it: where the codes agree the line
-runs inside its band, where they part (a chaotic scene after its predictability horizon) the
-band shows without its line.
 """
 
 import math
 import textwrap
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.colors import PowerNorm  # noqa: E402
-from matplotlib.legend import Legend  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.transforms import offset_copy  # noqa: E402
+from analysis import paths
+from analysis.errors import InputError
+from analysis.measure import metrics, observables
+from analysis.measure.runs import RunSource
+from analysis.paper.claims import PAPER_KINDS, paper_wall_peaks
+from analysis.plots.style import (
+    ENGINE_NAME,
+    ENGINE_STYLE,
+    TIME_LABEL,
+    US,
+    heading,
+    plot_engines,
+    plt,
+    save,
+    scene_label,
+    short_labels,
+    striker_text,
+)
+from analysis.setup.scenes import DAMPED, figure_scenes
 
-from analysis import paths  # noqa: E402
-from analysis.errors import InputError  # noqa: E402
-from analysis.files import atomic_write  # noqa: E402
-from analysis.measure import metrics, observables  # noqa: E402
-from analysis.measure.runs import RunSource  # noqa: E402
-from analysis.paper.claims import PAPER_KINDS, paper_wall_peaks  # noqa: E402
-from analysis.paper.dissipation_report import DAMPED  # noqa: E402
-from analysis.setup.scenes import figure_scenes  # noqa: E402
-
-US = 1e6  # s -> µs
-TIME_LABEL = "time (µs)"
-plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "figure.dpi": 150,
-                     "savefig.bbox": "tight", "pdf.fonttype": 42})
-# Where the two codes overlap: LAMMPS a wide pale band, the reference a thin black line drawn
-# over it (agreement: a line inside its band; disagreement: a band without its line).
-ENGINE_NAME = {"lammps": "LAMMPS", "reference": "reference"}
-ENGINE_STYLE = {"lammps": {"color": "C0", "lw": 2.6, "alpha": 0.5, "label": "LAMMPS (wide)"},
-                "reference": {"color": "k", "lw": 0.6, "label": "reference (thin line)"}}
-ROUND = (1.0, 2.0, 2.5, 5.0)  # the mantissas of a round force (offsets, scale bars)
-QUIET = 0.02       # a stack is quiet once every curve stays within 2 % of its largest force
-ZOOM_BELOW = 0.6   # a stack gets a zoomed panel when its signal ends before 60 % of the run
 PAPER_STYLE = {"numerical": {"color": "C1"}, "experimental": {"color": "C2"}}
 
-SCENE_FORMATS = ("png",)  # a scene's own figures: PNG only (a PDF of 10^5 points costs 0.4 s)
-
-
-def save(fig, base: Path, formats=("png", "pdf")) -> list[Path]:
-    """Write base.<format> for each format; return the paths."""
-    written = [Path(f"{base}.{ext}") for ext in formats]
-    for path in written:
-        atomic_write(path, lambda p, fmt=path.suffix[1:]: fig.savefig(p, format=fmt))
-    plt.close(fig)
-    return written
-
-
-# ---- shared pieces ------------------------------------------------------------------------
-
-def round_down(value: float) -> float:
-    """The largest round number (1, 2, 2.5 or 5 times a power of ten) at or below value > 0."""
-    power = 10.0 ** math.floor(math.log10(value) + 1e-12)
-    return max(m * power for m in ROUND if m * power <= value * (1 + 1e-12))
-
-
-def scene_label(name: str) -> str:
-    return name.replace("_", " ")
-
-
-def short_labels(names: list[str]) -> list[str]:
-    """Scene labels without the words all of them end with ("_solitary"), when there are
-    several."""
-    words = [name.split("_") for name in names]
-    tail = 0
-    while len(names) > 1 and all(len(w) > tail + 1 for w in words) and \
-            len({tuple(w[len(w) - tail - 1:]) for w in words}) == 1:
-        tail += 1
-    return [" ".join(w[:len(w) - tail]) for w in words]
-
-
-def striker_text(model) -> str:
-    return f"{model.scene.striker.mass * 1e3:g} g striker"
-
-
-def plot_engines(ax, time_s: np.ndarray, series: dict[str, np.ndarray], offset: float = 0.0,
-                 color: str | None = None, label: str | None = None) -> None:
-    """Both engines' series (engine -> values at time_s) on ax, time in µs, in ENGINE_STYLE;
-    color (LAMMPS' band) and label name a scene among several."""
-    for engine, style in ENGINE_STYLE.items():
-        ax.plot(time_s * US, series[engine] + offset,
-                **{**style, **({"color": color} if color and engine == "lammps" else {}),
-                   "label": label if engine == "lammps" else None})
-
-
-def heading(fig, title: str) -> None:
-    """The figure's title at the top left, and on a row of its own under it, at the right,
-    which style is which code."""
-    handles = [Line2D([], [], **style) for style in ENGINE_STYLE.values()]
-    fig.add_artist(Legend(fig, handles, [h.get_label() for h in handles], fontsize=7, ncol=2,
-                          frameon=False, loc="lower right", bbox_to_anchor=(0.98, 1.0)))
-    fig.text(0.02, 1.0, title, ha="left", va="bottom", fontsize="large",
-             transform=offset_copy(fig.transFigure, fig=fig, y=24, units="points"))
-
-
-def scale_bar(ax, length: float) -> None:
-    """A vertical force bar of length (N) just right of ax, from the bottom baseline up."""
-    x = 1.02
-    ax.plot([x, x], [0.0, length], color="k", lw=1.5, transform=ax.get_yaxis_transform(),
-            clip_on=False, solid_capstyle="butt")
-    ax.text(x + 0.012, length / 2, f"{length:g} N", transform=ax.get_yaxis_transform(),
-            va="center", ha="left", fontsize=8)
-
-
-# ---- one scene ----------------------------------------------------------------------------
-
-def stack_columns(model) -> list[tuple[str, str]]:
-    """(signal column, label) of every sensor from the top down, then the wall."""
-    columns = [(f"{name}_N", f"{name}\nbead {bead}, {model.material[bead]}")
-               for name, bead in sorted(model.scene.sensors.items(), key=lambda kv: kv[1])]
-    return [*columns, ("wall_N", "wall")]
-
-
-def stack_spacing(curves: list[np.ndarray]) -> tuple[float, float]:
-    """(scale bar, spacing) of a stack (curves from the top down), in N. The spacing between
-    neighbouring baselines is at least 10 % above the largest rise of a curve below the top
-    one plus the deepest dip of a curve above the bottom one, so no two curves cross (the top
-    one may rise as far as it likes), rounded up to a whole number of the round number below
-    a third of it; the scale bar is the round number below half the spacing."""
-    below = curves[1:] or curves
-    above = curves[:-1] or curves
-    rise = max(float(c.max()) for c in below)
-    dip = max(max(-float(c.min()), 0.0) for c in above)
-    need = 1.1 * max(rise + dip, 1e-12)
-    unit = round_down(need / 3)
-    spacing = math.ceil(need / unit * (1 - 1e-12)) * unit
-    return round_down(spacing / 2), spacing
-
-
-def zoom_end(time_s: np.ndarray, curves: list[np.ndarray], horizon: float | None) -> float | None:
-    """Where a stack's zoomed panel ends (s): at the predictability horizon, or where every
-    curve falls QUIET for good if that is earlier; None if that is past ZOOM_BELOW of the run
-    (the whole run is then the view worth reading)."""
-    level = QUIET * max(float(np.abs(c).max()) for c in curves)
-    loud = np.flatnonzero((np.abs(np.vstack(curves)) > level).any(axis=0))
-    end = float(time_s[loud[-1]]) if loud.size else float(time_s[-1])
-    if horizon is not None:
-        end = min(end, horizon)
-    return end if 0.0 < end < ZOOM_BELOW * time_s[-1] else None
-
-
-def draw_stack(ax, time_s, curves: dict[str, list[np.ndarray]], spacing: float,
-               end: float) -> None:
-    """Every curve (engine -> curves from the top down) up to time end (s), offset by spacing."""
-    shown = time_s <= end * (1 + 1e-9)
-    count = len(next(iter(curves.values())))
-    for i in range(count):
-        offset = (count - 1 - i) * spacing
-        plot_engines(ax, time_s[shown], {e: c[i][shown] for e, c in curves.items()}, offset)
-    ax.set_xlim(0, end * US)
-    ax.set_xlabel(TIME_LABEL)
-    ax.set_yticks([])
-    for side in ("left", "right", "top"):
-        ax.spines[side].set_visible(False)
-
-
-def label_curves(ax, labels: list[str], spacing: float, ylabel: str) -> None:
-    """Each curve's name left of ax at its baseline (in place of y ticks), and the y label
-    left of the names."""
-    texts = [ax.text(-0.015, (len(labels) - 1 - i) * spacing, label,
-                     transform=ax.get_yaxis_transform(), ha="right", va="bottom", fontsize=8,
-                     linespacing=1.1) for i, label in enumerate(labels)]
-    renderer = ax.figure.canvas.get_renderer()
-    widest = max(t.get_window_extent(renderer).width for t in texts)
-    ax.set_ylabel(ylabel)
-    ax.yaxis.set_label_coords(-0.03 - widest / ax.get_window_extent(renderer).width, 0.5)
-
-
-def force_stack(results: RunSource, scene: str, base: Path, horizon: float | None = None):
-    """Dynamic force at every sensor (top to bottom) and at the wall, stacked, both codes;
-    a chaotic scene's predictability horizon (s) is marked, and the part before it (or before
-    the signals fall quiet) gets a zoomed panel."""
-    model = results.model(scene)
-    columns = stack_columns(model)
-    tables = {e: results.signals(scene, e) for e in ENGINE_STYLE}
-    time_s = tables["reference"]["time_s"].to_numpy()
-    curves = {e: [metrics.dynamic(t[c].to_numpy()) for c, _ in columns] for e, t in tables.items()}
-    bar, spacing = stack_spacing(curves["reference"])
-    zoom = zoom_end(time_s, curves["reference"], horizon)
-    ends = [float(time_s[-1])] + ([zoom] if zoom else [])
-    fig, axes = plt.subplots(1, len(ends), sharey=True, squeeze=False,
-                             figsize=(4.2 + 3.6 * len(ends), 1.2 + 0.9 * len(columns)),
-                             gridspec_kw={"wspace": 0.22})
-    for ax, end in zip(axes[0], ends, strict=True):
-        draw_stack(ax, time_s, curves, spacing, end)
-        scale_bar(ax, bar)
-    label_curves(axes[0, 0], [label for _, label in columns], spacing,
-                 f"force above static (N), baselines {spacing:g} N apart")
-    mark_zoom(axes[0], horizon, zoom)
-    heading(fig, f"{scene_label(scene)}: sensor and wall forces ({striker_text(model)})")
-    return save(fig, base, SCENE_FORMATS)
-
-
-def mark_zoom(axes, horizon: float | None, zoom: float | None) -> None:
-    """On the whole run (axes[0]): the predictability horizon (s) and the zoomed span, said in
-    its title; the zoomed panel (axes[1]) says what it holds."""
-    full, notes = axes[0], []
-    if horizon is not None:
-        full.axvline(horizon * US, color="C3", lw=0.9, ls=":")
-        notes.append(f"red dotted: the predictability horizon, {horizon * 1e3:.2f} ms")
-    if zoom:
-        full.axvspan(0, zoom * US, color="0.92", zorder=0)
-        notes.append("shaded: zoomed at right")
-        axes[1].set_title("before the predictability horizon" if zoom == horizon else
-                          f"until the signals fall quiet\n(for good under {QUIET:.0%} of the "
-                          "largest force)", loc="left")
-    if notes:
-        full.set_title("the whole run\n" + "; ".join(notes), loc="left")
-
-
-def space_time(results: RunSource, scene: str, base: Path, engine: str = "lammps"):
-    """Contact force along the chain against time: trapping shows as bright bands held
-    between the section interfaces."""
-    model, traj = results.model(scene), results.trajectory(scene, engine)
-    fig, ax = plt.subplots(figsize=(6.5, 3.6))
-    image = _space_time_panel(ax, model, traj, None)
-    fig.colorbar(image, ax=ax, label="contact force above static (N)")
-    ax.set_title(f"{scene_label(scene)}: contact forces along the chain ({ENGINE_NAME[engine]}; "
-                 "dotted: section interfaces)")
-    return save(fig, base, SCENE_FORMATS)
-
-
-def _above_static(model, traj) -> np.ndarray:
-    return np.clip(traj.contact_force_N - model.static_contact_force, 0.0, None)
-
-
-def _space_time_panel(ax, model, traj, vmax: float | None):
-    """One space-time map (contacts down, time across) on ax, to vmax (N; default its own
-    largest force); returns the image for a colour bar."""
-    force = _above_static(model, traj)
-    image = ax.imshow(force.T, aspect="auto", origin="upper", cmap="inferno",
-                      norm=PowerNorm(0.4, vmin=0.0, vmax=force.max() if vmax is None else vmax),
-                      extent=(0, traj.time_s[-1] * US, model.n_beads - 0.5, -0.5))
-    for span in model.sections[1:]:
-        ax.axhline(span.first_bead - 1, color="c", lw=0.6, ls=":")
-    ax.set_xlabel(TIME_LABEL)
-    ax.set_ylabel("contact (0 = striker / bead 1)")
-    return image
-
-
-def design_space_time(results: RunSource, pairs: list[tuple[str, str]], base: Path,
-                      engine: str = "lammps"):
-    """Per loading (a row), the design search's best arrangement beside the double
-    container, on one colour scale per row: where each holds the pulse."""
-    fig, axes = plt.subplots(len(pairs), 2, figsize=(12, 3.8 * len(pairs)), squeeze=False,
-                             layout="constrained")
-    for row, names in zip(axes, pairs, strict=True):
-        data = [(results.model(n), results.trajectory(n, engine)) for n in names]
-        vmax = max(_above_static(m, t).max() for m, t in data)
-        for ax, name, (model, traj) in zip(row, names, data, strict=True):
-            image = _space_time_panel(ax, model, traj, vmax)
-            blocks = "-".join(f"{s.material[0].upper()}{s.last_bead - s.first_bead + 1}"
-                              for s in model.sections)
-            ax.set_title(f"{name}: {blocks}", fontsize=10)
-        fig.colorbar(image, ax=row.tolist(), label="contact force above static (N)")
-    fig.suptitle(f"Best arrangement (left) beside the double container (right), {ENGINE_NAME[engine]}; "
-                 "dotted: section interfaces")
-    return save(fig, base, SCENE_FORMATS)
-
-
-# ---- across scenes ------------------------------------------------------------------------
 
 def summary_figure(results: RunSource, name: str, base: Path, scenes: list[str] | None = None,
                    scenes_dir=paths.SCENES):
@@ -453,48 +213,3 @@ def dissipation(results: RunSource, scenes: list[str], base: Path):
 
 SUMMARY_FIGURES = {"soft_energy": soft_energy, "wall_forces": wall_forces,
                    "dissipation": dissipation}
-
-
-def ensemble_bands(bands: dict, scenes: list[str], horizons: dict[str, float], base: Path):
-    """The ensembles (analysis.paper.ensembles): for each scene, the envelope of the dynamic
-    wall force and the energy in its soft sections over the realisations, each engine's
-    10-90 % range shaded with its median (the reference grey and black, LAMMPS blue); a
-    chaotic scene's horizon (of the unperturbed run) marked."""
-    from analysis.paper.ensembles import ENVELOPE_WINDOW
-    if not scenes:
-        fig, ax = plt.subplots(figsize=(6, 1.2))
-        ax.text(0.5, 0.5, "no chaotic scene in this run: no ensemble", ha="center",
-                va="center", color="0.4")
-        ax.set_axis_off()
-        return save(fig, base)
-    style = {"reference": ("0.6", "k"), "lammps": ("C0", "C0")}
-    fig, axes = plt.subplots(len(scenes), 2, figsize=(10, 1.9 * len(scenes) + 0.6),
-                             squeeze=False)
-    labels = (f"wall force, max over\n{ENVELOPE_WINDOW * US:.0f} µs (N)", "energy in PTFE /\nstriker's")
-    for row, scene in zip(axes, scenes, strict=True):
-        for ax, key, label in zip(row, ("wall_envelope_N", "soft_fraction"), labels,
-                                  strict=True):
-            for engine, (fill, line) in style.items():
-                found = bands.get((scene, engine))
-                if found is None or np.isnan(found[key]["median"]).all():
-                    continue
-                b, t = found[key], found[key]["time_s"] * US
-                ax.fill_between(t, b["low"], b["high"], color=fill, alpha=0.35, lw=0,
-                                label=f"{ENGINE_NAME[engine]} 10-90 %")
-                ax.plot(t, b["median"], color=line, lw=0.7, label=f"{ENGINE_NAME[engine]} median")
-            if not ax.lines:
-                ax.text(0.5, 0.5, f"{scene}: no PTFE section", transform=ax.transAxes,
-                        ha="center", va="center", color="0.4")
-                ax.set_axis_off()
-                continue
-            if scene in horizons and ax.lines:
-                ax.axvline(horizons[scene] * US, color="C3", lw=0.9, ls=":",
-                           label="predictability horizon")
-            ax.set_ylabel(label)
-            ax.set_title(scene, loc="left")
-    for ax in axes[-1]:
-        ax.set_xlabel(TIME_LABEL)
-    handles, names = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, names, loc="upper center", ncol=5, fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, 0, 1, 0.985))
-    return save(fig, base)

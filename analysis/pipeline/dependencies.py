@@ -27,12 +27,12 @@ DATA = {
     "analysis.engines.lammps.render": [paths.TEMPLATES / "chain.lmp.j2",
                                        paths.TEMPLATES / "chain.data.j2",
                                        *sorted((paths.TEMPLATES / "effects").glob("*.lmp.j2"))],
-    "analysis.paper.report": [paths.TEMPLATES / "report.md.j2", paths.TEMPLATES / "report.rst.j2",
+    "analysis.report.document": [paths.TEMPLATES / "report.md.j2", paths.TEMPLATES / "report.rst.j2",
                               paths.TEMPLATES / "report_ensembles.md.j2",
                               paths.TEMPLATES / "report_disagreements.md.j2",
                               paths.TEMPLATES / "report_design.md.j2",
                               paths.TEMPLATES / "report_dissipation.md.j2"],
-    "analysis.paper.captions": sorted(paths.CAPTIONS.glob("*.rst")),
+    "analysis.captions": sorted(paths.CAPTIONS.glob("*.rst")),
     "analysis.measure.auto_timestep": [paths.ERROR_MODEL],
 }
 

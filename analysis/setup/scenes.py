@@ -60,6 +60,7 @@ class DissipationSpec:
 
 
 WALL = "wall"  # the wall's name in dissipation.pairs
+DAMPED = "_damped"  # a damped variant's file stem: its elastic scene's, with this suffix
 
 
 def pair_key(first: str, second: str) -> frozenset:

@@ -1,7 +1,7 @@
 # The design search (`snakemake design`, issue 12; not part of the default run): the
 # arrangements of a fixed inventory of beads searched for the best protector under each
 # loading, the best written as scene files and run through the normal pipeline in both
-# engines (analysis.paper.design, design_search, design_results).
+# engines (analysis.studies.design.space, design_search, design_results).
 # Validated against inputs/schemas/design.schema.json.
 
 # The beads to arrange: exactly two materials of inputs/materials.yaml, any counts. A bead's

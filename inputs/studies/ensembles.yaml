@@ -1,4 +1,4 @@
-# Ensembles for the chaotic scenes (analysis/paper/ensembles.py), validated against
+# Ensembles for the chaotic scenes (analysis/studies/ensembles/study.py), validated against
 # inputs/schemas/ensembles.schema.json. Every scene whose predictability horizon is shorter
 # than its run (its comparison.json says chaotic) is run as an ensemble of realisations,
 # with the other scenes of the claims that use it; each claim is then decided on the ensemble.

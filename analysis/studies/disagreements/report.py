@@ -1,12 +1,12 @@
 """The report's section on the claims that disagree with the paper: one subsection per study of
-analysis.paper.disagreements, from its result (results/disagreements/<study>.json): the
+analysis.studies.disagreements.study, from its result (results/disagreements/<study>.json): the
 numbers as tables, the figure with its caption, and the study's own conclusion."""
 
 import json
 from pathlib import Path
 
 from analysis import paths
-from analysis.paper.captions import caption
+from analysis.captions import caption
 
 ORDER = ("alternating", "gravity", "precompression", "steel_speed")  # as the claims table
 

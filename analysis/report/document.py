@@ -6,17 +6,14 @@ import json
 from pathlib import Path
 
 from analysis import paths, provenance
+from analysis.captions import caption
 from analysis.files import write_json, write_text
 from analysis.measure import compare, metrics, observables
-from analysis.paper import (
-    accuracy_report,
-    claims,
-    claims_timestep,
-    design_results,
-    disagreements_report,
-    dissipation_report,
-)
-from analysis.paper.captions import caption
+from analysis.paper import claims, claims_timestep
+from analysis.studies.accuracy import report as accuracy_report
+from analysis.studies.design import results as design_results
+from analysis.studies.disagreements import report as disagreements_report
+from analysis.studies.dissipation import report as dissipation_report
 from analysis.templating import render
 
 ENGINE_NAMES = {"reference": "reference", "lammps": "LAMMPS"}
@@ -71,7 +68,7 @@ def with_timestep_checks(rows: list[dict], checks: Path) -> list[dict]:
 
 def on_ensembles(rows: list[dict], record: dict | None) -> list[dict]:
     """The claims rows, each claim that uses a chaotic scene shown and decided on its
-    ensembles (analysis.paper.ensembles): per engine the median and 10-90 % range of its
+    ensembles (analysis.studies.ensembles.study): per engine the median and 10-90 % range of its
     numbers, and the verdict from the fraction of realisations in which it holds (the
     unperturbed run's verdict kept beside it)."""
     if not record:
@@ -144,7 +141,7 @@ def write(results, scenes: list[str], figures: list[Path], out: Path, claims_out
     """Write the report markdown to out, the claims rows to claims_out (JSON) and, given
     page_out, the HTML report's landing page (reStructuredText).
 
-    results: a RunSource that also gives ``comparison(scene)`` (analysis.pipeline.results)."""
+    results: a RunSource that also gives ``comparison(scene)`` (analysis.measure.results)."""
     ctx, rows = context(results, scenes, figures, out)
     write_json(claims_out, rows)
     write_text(out, render("report.md.j2", ctx))

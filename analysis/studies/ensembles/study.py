@@ -22,7 +22,6 @@ two-sample tests (Mann-Whitney U and Kolmogorov-Smirnov) on each chaotic scene's
 and wall rise time.
 """
 
-import zlib
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -30,9 +29,8 @@ import numpy as np
 from analysis.engines import reference
 from analysis.measure import metrics, observables
 from analysis.measure.runs import MemoryRuns
-from analysis.model import chain
+from analysis.model.realisations import draw
 from analysis.paper import claims
-from analysis.setup import scenes as scene_files
 
 QUANTILES = (0.1, 0.5, 0.9)  # the range (10-90 %) and the median reported
 # The wall force oscillates too fast for a band of its samples to be read: the bands show its
@@ -46,20 +44,6 @@ def ensemble_scenes(chaotic: set[str], available: set[str]) -> tuple[list[str], 
     used = [c for c in claims.CLAIMS if set(c.scenes) & chaotic and set(c.scenes) <= available]
     names = set(chaotic) | {s for c in used for s in c.scenes}
     return sorted(names), used
-
-
-def draw(scene, realisation: int, config: dict, stream: str | None = None) -> chain.ChainModel:
-    """The model of one realisation of a scene: its striker's speed and bead masses drawn
-    (module docstring), reproducibly from (seed, realisation) and the scene's name, or the
-    stream given (so that scenes of different names can share their bead-mass draws)."""
-    seed = config["seed"]
-    speed = np.random.default_rng([seed, realisation])
-    factor = 1.0 + config["striker_speed_spread"] * speed.standard_normal()
-    masses = np.random.default_rng([seed, realisation, zlib.crc32((stream or scene.name).encode())])
-    spread = np.array([config["bead_mass_spread"].get(s.material.name, 0.0)
-                       for s in scene.chain for _ in range(s.count)])
-    factors = 1.0 + spread * masses.standard_normal(spread.size)
-    return chain.build(scene_files.with_striker_speed_scaled(scene, factor), factors)
 
 
 def scene_measures(model, traj, signals) -> dict:

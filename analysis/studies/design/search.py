@@ -1,6 +1,6 @@
 """The design search (issue 12): arrangements evaluated by the batched reference kernel, the
 exhaustive space in batches and simulated annealing in starts, each a job of its own, merged
-into one ranking per loading; the best written as scene files (analysis.paper.design).
+into one ranking per loading; the best written as scene files (analysis.studies.design.space).
 
 Evaluation: every candidate's runs (one, or a loading's realisations) are integrated by
 analysis.engines.batch (the single-chain kernel's arithmetic to the bit) and measured by
@@ -26,8 +26,8 @@ import numpy as np
 from analysis.errors import InputError
 from analysis.measure import auto_timestep, batch_outcomes, observables
 from analysis.model import chain
-from analysis.paper import design
-from analysis.paper.design import ANNEAL, OBJECTIVES, SOFT, STIFF, scene_name
+from analysis.studies.design import space as design
+from analysis.studies.design.space import ANNEAL, OBJECTIVES, SOFT, STIFF, scene_name
 
 SAME_BEST_REL = 1e-12  # starts "agree" within this: the same arrangement gives bit-equal values;
 # distinct arrangements differ by far more than round-off (checked on the ranking's gaps)

@@ -1,5 +1,5 @@
 """The design study's verdict (issue 12, items 3 and 5): the best scenes of the search
-(analysis.paper.design_search) as the normal pipeline ran them in both engines, ranked, with
+(analysis.studies.design.search) as the normal pipeline ran them in both engines, ranked, with
 their reductions against the yardsticks, and a paragraph written from the numbers.
 
 A loading without an ensemble is judged, in each engine, on the scene's run (its step wall
@@ -14,9 +14,10 @@ and two-sample tests say whether the engines draw from one distribution.
 import numpy as np
 
 from analysis.measure import batch_outcomes, observables
-from analysis.paper import design, ensembles
-from analysis.paper.design import scene_name
-from analysis.paper.design_search import STATISTICS
+from analysis.studies.design import space as design
+from analysis.studies.design.search import STATISTICS
+from analysis.studies.design.space import scene_name
+from analysis.studies.ensembles import study as ensembles
 
 ENGINES = ("reference", "lammps")
 ENSEMBLE_SAMPLES = 100  # output samples of a LAMMPS realisation at most: its wall peak is tracked
@@ -201,7 +202,7 @@ def report_context(root, out) -> dict | None:
     from pathlib import Path
 
     from analysis import paths
-    from analysis.paper.captions import caption
+    from analysis.captions import caption
     record_path = paths.design_dir(root) / "design.json"
     if not record_path.is_file():
         return None

@@ -15,8 +15,8 @@ from analysis.measure import observables
 from analysis.measure.runs import RunSource
 from analysis.model import chain
 from analysis.paper import calibration, claims
+from analysis.setup.scenes import DAMPED
 
-DAMPED = "_damped"  # a damped variant's file stem: its elastic scene's, with this suffix
 # The claim whose experimental value the damping coefficient is calibrated on (stated in
 # advance: the single container's reduction of the wall force, ~5x in the experiments).
 CALIBRATED = "uniform_over_single"

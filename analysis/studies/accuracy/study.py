@@ -12,11 +12,11 @@ import tempfile
 
 import pandas as pd
 
+from analysis import runner
 from analysis.engines import adaptive, reference
 from analysis.errors import EngineError, InputError
 from analysis.measure import accuracy, observables
 from analysis.model import chain
-from analysis.pipeline import steps
 from analysis.setup.scenes import is_whole
 from analysis.setup.schema import load_validated
 
@@ -62,7 +62,7 @@ def study_duration(scene, config) -> tuple[float, float | None]:
     of the study's longest output interval."""
     model = chain.build(scene)
     table = observables.signals(model, reference.simulate(model))
-    horizon = steps.predictability_horizon(model, table)
+    horizon = runner.predictability_horizon(model, table)
     longest = max([config["grid"], config["timesteps"]["largest"],
                    *config["output_intervals"]["intervals"]])
     until = min(scene.run.duration, horizon)
@@ -79,7 +79,7 @@ def _run(model, engine: str, integrator: str, tolerance=None):
         if engine == "reference":
             return reference.simulate(model, integrator=integrator), ""
         with tempfile.TemporaryDirectory() as workdir:
-            return steps.run_lammps_engine(model, workdir, check=False), ""
+            return runner.run_lammps_engine(model, workdir, check=False), ""
     except EngineError as exc:
         return None, str(exc)
 
@@ -104,7 +104,7 @@ def _row(scene_name, sweep, engine, integrator, model, traj, error_text, exact, 
 
 def study_scene(scene_path, config) -> tuple[pd.DataFrame, dict]:
     """The study's rows for one scene, and its converged answer."""
-    scene = steps.load_scene(scene_path)
+    scene = runner.load_scene(scene_path)
     grid = config["grid"]
     duration, horizon = study_duration(scene, config)
     chaotic = horizon is not None

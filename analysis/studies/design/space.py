@@ -9,9 +9,9 @@ candidate is judged as the scene file of that arrangement would be: a loading's 
 a new ``chain`` of analysis.setup.scenes.Section and the run's duration set to the judging
 window, built by analysis.model.chain.build. A loading with an ``ensemble`` (the shock: its
 wall peak is chaotic) judges each arrangement on perturbed realisations drawn as the
-ensembles study draws them (analysis.paper.ensembles.draw, its spreads and seed), the same
+ensembles study draws them (analysis.model.realisations.draw, its spreads and seed), the same
 draws for every arrangement (common random numbers), by a statistic of them (the median).
-analysis.paper.design_search evaluates and searches; analysis.paper.design_results gathers
+analysis.studies.design.search evaluates and searches; analysis.studies.design.results gathers
 the pipeline's runs of the best scenes in both engines.
 
 The exhaustive space: every arrangement of at most ``max_blocks`` blocks. With n_S and n_P
@@ -36,7 +36,7 @@ import yaml
 from analysis import paths
 from analysis.engines import cost
 from analysis.errors import InputError
-from analysis.model import chain
+from analysis.model import chain, realisations
 from analysis.setup import scenes
 from analysis.setup.materials import load_materials
 from analysis.setup.scenes import Scene, Section
@@ -273,8 +273,7 @@ def models(config: dict, loading: str, scene: Scene) -> list[chain.ChainModel]:
     spec = config["loadings"][loading]
     if "ensemble" not in spec:
         return [chain.build(scene)]
-    from analysis.paper import ensembles
-    return [ensembles.draw(scene, r, spec["draws"], stream=DRAW_STREAM)
+    return [realisations.draw(scene, r, spec["draws"], stream=DRAW_STREAM)
             for r in range(runs_per_candidate(config, loading))]
 
 

@@ -1,13 +1,12 @@
-"""Figures of the disagreement studies (analysis.paper.disagreements), one per study, drawn
+"""Figures of the disagreement studies (analysis.studies.disagreements.study), one per study, drawn
 from the study's result (its JSON), PNG and PDF, in the style of analysis.paper.figures."""
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
 
-from analysis.paper.figures import save, scene_label
+from analysis.plots.style import plt, save, scene_label
 
 PAPER = {"color": "C3", "lw": 0.9, "ls": ":"}   # the paper's value
 PLAIN = {"color": "0.35", "lw": 0.9, "ls": "--"}  # the model's reference case

@@ -1,15 +1,14 @@
-"""Figures of the accuracy study (analysis.pipeline.accuracy_study): error against
+"""Figures of the accuracy study (analysis.studies.accuracy.study): error against
 wall-clock time, error against timestep (the observed orders), and the sampled wall peak
 against the output interval."""
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
 from analysis.measure import accuracy
-from analysis.paper.figures import save
+from analysis.plots.style import plt, save
 
 METHOD_STYLE = {("reference", "verlet"): {"color": "k", "marker": "o", "ms": 3,
                                           "label": "reference, velocity Verlet"},

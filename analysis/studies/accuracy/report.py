@@ -9,10 +9,10 @@ from pathlib import Path
 import pandas as pd
 
 from analysis import paths
+from analysis.captions import caption
 from analysis.measure import accuracy
 from analysis.measure.auto_timestep import error_model
-from analysis.paper.accuracy_figures import FIGURES, METHOD_STYLE, QUANTITIES
-from analysis.paper.captions import caption
+from analysis.studies.accuracy.figures import FIGURES, METHOD_STYLE, QUANTITIES
 
 
 def _method(engine: str, integrator: str) -> str:

@@ -1,0 +1,319 @@
+"""The run layer: one scene in one engine, checked, in memory. What the command line, the API,
+the pipeline's steps and the studies run a scene through.
+
+    load_scene     : a scene file, with the run's timestep or duration overridden
+    checked_model  : the model, once the cost, memory and timestep guards accept it
+    run_engine     : a model's trajectory in the reference integrator or LAMMPS (health-checked)
+    reference_signals : a reference run reduced to its signals as it goes
+    predictability_horizon, warnings_of, auto_scene (--timestep auto)
+    simulate       : all of it: load, guard, build, run, horizon, warnings, summary
+
+Each function imports what it uses inside its body: a caller pays only for what it runs,
+and analysis.pipeline.dependencies follows those imports function by function.
+"""
+
+import math
+from pathlib import Path
+
+from analysis import paths
+
+
+def load_scene(scene_path, timestep: float | None = None, duration: float | None = None):
+    """The scene of a file, with the run's timestep or duration overridden if given."""
+    from analysis.setup import scenes
+    scene = scenes.load(scene_path)
+    if timestep is not None or duration is not None:
+        scene = scene.with_run(timestep=timestep, duration=duration)
+    return scene
+
+
+MAX_HOURS = 1.0  # a run estimated to take longer is refused unless --max-hours allows it
+
+
+def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key="run.timestep",
+                  keep_trajectory: bool = True):
+    """The scene's model, once the timestep guard and the cost estimate accept it.
+
+    Refused (InputError, before anything is written): a run estimated to need more memory
+    than the machine has free or more than max_hours (analysis.engines.cost), or a timestep
+    beyond the accurate range of analysis.model.limits."""
+    import psutil
+
+    from analysis.engines import cost
+    from analysis.errors import InputError
+    from analysis.model import chain, limits
+    need = cost.memory_bytes(scene, engine, keep_trajectory)
+    free = psutil.virtual_memory().available
+    if need > free:
+        raise InputError(scene.path, "run", f"the run needs about {need / 2**30:.3g} GiB, "
+                         f"{free / 2**30:.1f} GiB are free", "shorten run.duration, lengthen "
+                         "run.output_interval, use fewer beads, or (reference) --signals-only")
+    hours = cost.seconds(scene, engine) / 3600.0
+    if hours > max_hours:
+        raise InputError(scene.path, "run", f"the run would take about {hours:.3g} h "
+                         f"({scene.run.steps:.3g} steps of {scene.bead_count + 1} bodies), over "
+                         f"the limit of {max_hours:g} h", "shorten run.duration, or allow it "
+                         "with --max-hours")
+    model = chain.build(scene)  # after the estimates: a huge chain is refused before it is built
+    dt, limit = scene.run.timestep, limits.accurate_timestep(model)
+    if dt > limit:
+        stable = limits.stable_timestep(model)
+        what = "unstable" if dt > stable else "outside the accurate range"
+        raise InputError(scene.path, timestep_key,
+                         f"timestep {dt:g} s is {what} for this scene (stable up to "
+                         f"{stable:.3g} s at its largest force, accurate up to {limit:.3g} s)",
+                         f"use --timestep {limit:.2g} or smaller")
+    return model
+
+
+def run_reference(model, check: bool = True, integrator: str = "verlet", collect=None):
+    """The reference trajectory, checked as it goes by analysis.measure.health (RunError),
+    with a progress bar on a terminal and a line on stderr when done. With collect, the
+    trajectory is not kept: each chunk (the initial state, then its new samples from the
+    row given) goes to collect(traj, row) and the last one is returned
+    (analysis.engines.reference.simulate)."""
+    from analysis import progress
+    from analysis.measure import health
+    run = model.scene.run
+    if integrator == "adaptive":
+        from analysis.engines import adaptive
+        traj = adaptive.simulate(model)
+        if check:
+            health.check(model, traj)
+    else:
+        from analysis.engines import reference
+        with progress.bar(run.steps, f"reference {model.scene.name}", "step") as shown:
+            def on_chunk(traj, first):
+                if check:
+                    health.check(model, traj, first)
+                if collect is not None:
+                    collect(traj, first)
+                shown.update(round(traj.time_s[-1] / run.timestep) - shown.n)
+
+            traj = reference.simulate(model, on_chunk=on_chunk, integrator=integrator,
+                                      keep_trajectory=collect is None)
+    progress.note(f"reference ({integrator}): {model.scene.name}: {traj.steps} steps of "
+                  f"{run.timestep:g} s in {traj.wall_clock_s:.3g} s")
+    return traj
+
+
+def reference_signals(model, check: bool = True, integrator: str = "verlet"):
+    """The reference run reduced to its signals table as it goes (memory follows the output,
+    not the chain's length), its last chunk's trajectory, and its largest overlap."""
+    import pandas as pd
+
+    from analysis.measure import health, observables
+    pieces, overlaps = [], []
+
+    def collect(traj, row):
+        pieces.append(observables.signals(model, traj).iloc[row:])
+        overlaps.append(health.largest_overlap(model, traj.rows(slice(row, None))))
+
+    if integrator == "adaptive":  # no fixed chunks: its (short) trajectory, reduced at the end
+        traj = run_reference(model, check, integrator)
+        collect(traj, 0)
+    else:
+        traj = run_reference(model, check, integrator, collect)
+    return traj, pd.concat(pieces, ignore_index=True), max(overlaps)
+
+
+def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = False):
+    """Render, run and parse LAMMPS in workdir; the finished run checked by health. The dumps
+    are deleted once read unless keep_dumps (the trajectory holds every number they do).
+    Progress bars on a terminal (lmp's steps from its thermo output, then the dumps' frames),
+    and a line on stderr for each part."""
+    import time
+
+    from analysis import progress
+    from analysis.engines.lammps import dumps, render, run
+    from analysis.measure import health
+    steps = model.scene.run.steps
+    render.render(model, workdir)
+    with progress.bar(steps, f"lammps {model.scene.name}", "step") as shown:
+        run.run(workdir, on_step=lambda step: shown.update(step - shown.n))
+    log = Path(workdir) / paths.LAMMPS_LOG
+    progress.note(f"lammps: {model.scene.name}: {steps} steps in {dumps.loop_time(log):.3g} s "
+                  f"(its loop time; {log.name} shows the energies and the largest contact force)")
+    start = time.perf_counter()
+    traj = dumps.parse(model, workdir)
+    progress.note(f"lammps: {model.scene.name}: read {traj.time_s.size} frames of its dumps in "
+                  f"{time.perf_counter() - start:.3g} s")
+    if check:
+        health.check(model, traj)
+    if not keep_dumps:
+        for name in (paths.ATOMS_DUMP, paths.CONTACTS_DUMP):
+            (Path(workdir) / name).unlink(missing_ok=True)
+    return traj
+
+
+def check_integrator(engine: str, integrator: str, path, key: str = "--integrator") -> None:
+    """LAMMPS integrates with velocity Verlet only (fix nve); the reference with any."""
+    from analysis.engines.trajectory import INTEGRATORS
+    from analysis.errors import InputError
+    if integrator not in INTEGRATORS:
+        raise InputError(path, key, f"unknown integrator {integrator!r}",
+                         f"choose one of {', '.join(INTEGRATORS)}")
+    if engine == "lammps" and integrator != "verlet":
+        raise InputError(path, key, f"LAMMPS integrates with velocity Verlet (fix nve) only, "
+                         f"not {integrator}", "use --engine reference, or --integrator verlet")
+
+
+def run_engine(model, engine: str, workdir=None, check: bool = True, integrator="verlet",
+               keep_dumps: bool = False):
+    """Trajectory of the model in one engine; LAMMPS keeps its files in workdir (required),
+    its dumps only with keep_dumps."""
+    from analysis.engines.trajectory import ENGINES
+    check_integrator(engine, integrator, model.scene.path)
+    if engine == "reference":
+        return run_reference(model, check, integrator)
+    if engine == "lammps":
+        return run_lammps_engine(model, workdir, check, keep_dumps)
+    raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
+
+
+def warnings_of(model, overlap: tuple[float, str], horizon: float | None, peak_time: float,
+                verified: bool = False) -> list[str]:
+    """What the summary says the user cannot take at face value (overlap: the run's largest,
+    health.largest_overlap). A timestep verified on the scene (--timestep auto) needs no
+    warning from the steps-per-contact-time rule of thumb."""
+    from analysis.measure import health
+    from analysis.model import limits
+    found = [] if verified else limits.timestep_warnings(model)
+    found += health.overlap_warnings(overlap)
+    if horizon is not None and peak_time > horizon:
+        found.append(f"the wall peak at {peak_time * 1e3:.4g} ms comes after the predictability "
+                     f"horizon ({horizon * 1e3:.4g} ms): the scene is chaotic there, and a tiny "
+                     "change of the striker's speed moves the peak; only an ensemble of runs "
+                     "gives a number to report")
+    return found
+
+
+def predictability_horizon(model, reference_table, integrator: str = "verlet") -> float:
+    """The horizon (s) of the model from its reference run's signals and a twin with the
+    striker's speed scaled by 1 + PERTURBATION (analysis.measure.compare), integrated the
+    same way (else the two would differ by their integrators' errors, not by chaos)."""
+    from analysis.measure import compare
+    from analysis.model import chain
+    from analysis.setup import scenes
+    twin_model = chain.build(scenes.with_striker_speed_scaled(model.scene,
+                                                              1.0 + compare.PERTURBATION))
+    twin = reference_signals(twin_model, check=False, integrator=integrator)[1]
+    return compare.predictability_horizon(reference_table, twin)
+
+
+
+AUTO = "auto"  # --timestep auto: the largest timestep the error model gives for a tolerance
+TOLERANCE = 1e-4  # default wall-peak tolerance of --timestep auto
+
+
+def auto_scene(scene, tolerance: float, integrator: str, max_hours: float = MAX_HOURS):
+    """The scene at the timestep the accuracy study's error model recommends for a wall-peak
+    tolerance, checked on the scene (analysis.measure.auto_timestep), and what the summary
+    records of the choice. The checking runs are guarded like the run (cost, memory) first."""
+    from analysis.errors import InputError
+    from analysis.measure import auto_timestep
+    from analysis.model import chain
+    if not (math.isfinite(tolerance) and 0.0 < tolerance < 1.0):
+        raise InputError(scene.path, "--tolerance", f"{tolerance!r} is not a relative error "
+                         "between 0 and 1", "give e.g. --tolerance 1e-4")
+    model = chain.build(scene)
+    first, _ = auto_timestep.recommended_timestep(model, tolerance, integrator)
+    checked_model(scene.with_run(timestep=first / 2.0), "reference", max_hours, "--timestep",
+                  keep_trajectory=False)
+    choice = auto_timestep.verified_timestep(model, tolerance, integrator)
+    chosen = {"tolerance": tolerance, **{k: v for k, v in choice.items() if k != "timestep_s"}}
+    return scene.with_run(timestep=choice["timestep_s"]), chosen
+
+
+
+def lammps_in_scratch(model):
+    """One LAMMPS run of a model in a scratch folder of its own, removed afterwards."""
+    import tempfile
+    with tempfile.TemporaryDirectory(prefix="lammps-") as tmp:
+        return run_lammps_engine(model, Path(tmp) / "run")
+
+
+def prepare(scene, engine: str = "reference", timestep=None, duration=None,
+            max_hours: float = MAX_HOURS, integrator: str = "verlet",
+            tolerance: float | None = None, signals_only: bool = False):
+    """The checked model of a scene (a file's path or a Scene) for a run, and what the
+    summary records of the timestep's choice: every guard refuses it here, before anything
+    runs or is written (InputError). timestep AUTO picks the largest timestep the accuracy
+    study's error model predicts to give the wall peak within tolerance (relative), checked
+    on the scene (auto_scene)."""
+    from analysis.errors import InputError
+    auto = timestep == AUTO
+    key = "--timestep" if timestep is not None else "run.timestep"
+    if isinstance(scene, str | Path):
+        scene = load_scene(scene, None if auto else timestep, duration)
+    elif (timestep is not None and not auto) or duration is not None:
+        scene = scene.with_run(timestep=None if auto else timestep, duration=duration)
+    check_integrator(engine, integrator, scene.path)
+    if signals_only and (engine != "reference" or integrator == "adaptive"):
+        raise InputError(scene.path, "--signals-only", "only the reference's fixed-step "
+                         "integrators reduce a run to its signals as it goes",
+                         "use --engine reference with --integrator verlet or yoshida4")
+    if tolerance is not None and not auto:
+        raise InputError(scene.path, "--tolerance", "it applies to --timestep auto only",
+                         "add --timestep auto, or drop --tolerance")
+    chosen = {}
+    if auto:
+        scene, chosen = auto_scene(scene, TOLERANCE if tolerance is None else tolerance,
+                                   integrator, max_hours)
+    return checked_model(scene, engine, max_hours, key, keep_trajectory=not signals_only), chosen
+
+
+def run(model, engine: str = "reference", workdir=None, chosen: dict | None = None,
+        integrator: str = "verlet", signals_only: bool = False, keep_dumps: bool = False
+        ):
+    """A prepared model's run in one engine, health-checked as it goes (RunError), with its
+    predictability horizon (a reference twin run with the striker's speed perturbed) and
+    warnings in its summary. LAMMPS works in workdir (a scratch folder, removed after, if
+    None). signals_only (reference, fixed-step integrators): the run is reduced to its
+    signals as it goes, so memory follows the output, not the chain's length times the
+    samples."""
+    import tempfile
+
+    from analysis.measure import health, observables
+    chosen = chosen or {}
+    if signals_only:
+        traj, table, overlap = reference_signals(model, integrator=integrator)
+    elif engine == "lammps" and workdir is None:
+        with tempfile.TemporaryDirectory(prefix="lammps-") as tmp:
+            traj = run_engine(model, engine, Path(tmp) / "run", integrator=integrator)
+    else:
+        traj = run_engine(model, engine, workdir, integrator=integrator, keep_dumps=keep_dumps)
+    if not signals_only:
+        table = observables.signals(model, traj)
+        overlap = health.largest_overlap(model, traj)
+    reference_table = table if engine == "reference" else reference_signals(model)[1]
+    horizon = predictability_horizon(model, reference_table,
+                                     integrator if engine == "reference" else "verlet")
+    found = warnings_of(model, overlap, horizon, observables.step_wall_peak(traj)[1],
+                        verified=bool(chosen) and chosen["verified"])
+    if chosen and not chosen["verified"] and math.isinf(chosen["estimated_wall_peak_rel_error"]):
+        found.append(f"--timestep auto: the pulse does not reach the wall within the run, so "
+                     f"there is no wall peak to check the timestep on; "
+                     f"{model.scene.run.timestep:g} s is the error model's choice, unverified")
+    elif chosen and not chosen["verified"]:
+        found.append(f"--timestep auto: the wall peak's error at {model.scene.run.timestep:g} "
+                     f"s is estimated at {chosen['estimated_wall_peak_rel_error']:.2g}, over "
+                     f"the tolerance {chosen['tolerance']:g}, after halving checks (a "
+                     "chaotic scene amplifies every error; see the predictability horizon)")
+    summary = {**observables.summary(model, traj, table), **chosen,
+               "predictability_horizon_s": horizon,
+               "energy_drift": health.energy_drift(model, table),
+               "largest_overlap_ratio": overlap[0], "largest_overlap_at": overlap[1],
+               "trajectory_kept": not signals_only, "warnings": found}
+    from analysis.measure.runs import Run
+    return Run(model, None if signals_only else traj, table, summary)
+
+
+def simulate(scene, engine: str = "reference", workdir=None, timestep=None, duration=None,
+             max_hours: float = MAX_HOURS, integrator: str = "verlet",
+             tolerance: float | None = None, signals_only: bool = False,
+             keep_dumps: bool = False):
+    """One scene (a file's path or a Scene) in one engine, checked: prepare, then run."""
+    model, chosen = prepare(scene, engine, timestep, duration, max_hours, integrator,
+                            tolerance, signals_only)
+    return run(model, engine, workdir, chosen, integrator, signals_only, keep_dumps)

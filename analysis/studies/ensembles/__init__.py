@@ -1,0 +1,1 @@
+"""The chaotic scenes as ensembles of perturbed realisations (inputs/studies/ensembles.yaml)."""
