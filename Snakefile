@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from analysis import paths
-from analysis.engines.trajectory import ENGINES
+from analysis.engines import ENGINES
 from analysis.errors import InputError
 from analysis.measure.compare import PERTURBATION
 from analysis.studies.accuracy.figures import FIGURES as ACCURACY_FIGURE_NAMES

@@ -12,8 +12,8 @@ and the run layer, analysis.runner.
 """
 
 from analysis import runner
-from analysis.measure.runs import MemoryRuns, Run
 from analysis.measure.results import Results
+from analysis.measure.runs import MemoryRuns, Run
 
 __all__ = ["MemoryRuns", "Results", "Run", "simulate"]
 

@@ -16,7 +16,7 @@ import sys
 import textwrap
 
 from analysis import paths, runner
-from analysis.engines.trajectory import ENGINES, INTEGRATORS
+from analysis.engines import ENGINES, INTEGRATORS
 from analysis.errors import EngineError, InputError, RunError
 from analysis.pipeline import steps
 

@@ -189,6 +189,14 @@ def disagreement(root, study: str, ext: str = "json") -> Path:
     return disagreements_dir(root) / f"{study}.{ext}"
 
 
+# Files of the design study's folder (design_dir): the merged search, the verdict, the ranking,
+# the figure (a stem: .png), and the folders of the written scenes and their ensembles.
+DESIGN_SEARCH, DESIGN_RECORD, DESIGN_RANKING = "search.json", "design.json", "ranking.csv"
+DESIGN_FIGURE, DESIGN_SCENES, DESIGN_ENSEMBLES = "space_time", "scenes", "ensembles"
+# Files of the ensembles' folder (ensembles_file): the record and the bands figure (a stem).
+ENSEMBLES_RECORD, ENSEMBLES_FIGURE = "ensembles.json", "bands"
+
+
 def design_dir(root) -> Path:
     """The design study's results (analysis.studies.design.space): its jobs' parts, search.json, the
     written scenes, the ensembles, ranking.csv and design.json."""
@@ -202,9 +210,14 @@ def design_part(root, loading: str, job: str) -> Path:
 
 def design_scene(root, name: str) -> Path:
     """A scene file the design search wrote (its best arrangements and the yardsticks)."""
-    return design_dir(root) / "scenes" / f"{name}.yaml"
+    return design_dir(root) / DESIGN_SCENES / f"{name}.yaml"
 
 
 def design_ensemble(root, name: str) -> Path:
     """A written design scene's realisations in both engines (ensemble loadings)."""
-    return design_dir(root) / "ensembles" / f"{name}.json"
+    return design_dir(root) / DESIGN_ENSEMBLES / f"{name}.json"
+
+def design_file(root, name: str) -> Path:
+    """A file of the design folder: DESIGN_SEARCH, DESIGN_RECORD, DESIGN_RANKING, or the
+    figure DESIGN_FIGURE with its suffix."""
+    return design_dir(root) / name

@@ -148,7 +148,7 @@ def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = Fal
 
 def check_integrator(engine: str, integrator: str, path, key: str = "--integrator") -> None:
     """LAMMPS integrates with velocity Verlet only (fix nve); the reference with any."""
-    from analysis.engines.trajectory import INTEGRATORS
+    from analysis.engines import INTEGRATORS
     from analysis.errors import InputError
     if integrator not in INTEGRATORS:
         raise InputError(path, key, f"unknown integrator {integrator!r}",
@@ -162,7 +162,7 @@ def run_engine(model, engine: str, workdir=None, check: bool = True, integrator=
                keep_dumps: bool = False):
     """Trajectory of the model in one engine; LAMMPS keeps its files in workdir (required),
     its dumps only with keep_dumps."""
-    from analysis.engines.trajectory import ENGINES
+    from analysis.engines import ENGINES
     check_integrator(engine, integrator, model.scene.path)
     if engine == "reference":
         return run_reference(model, check, integrator)

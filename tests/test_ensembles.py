@@ -7,7 +7,8 @@ import pytest
 
 from analysis import paths
 from analysis.errors import InputError
-from analysis.model import chain
+from analysis.measure import statistics
+from analysis.model import chain, realisations
 from analysis.paper import claims
 from analysis.setup import scenes
 from analysis.setup.schema import load_validated
@@ -31,21 +32,21 @@ def test_the_scenes_are_the_chaotic_ones_and_the_partners_of_their_claims():
 def test_draws_are_reproducible_of_the_stated_size_and_none_without_spread():
     scene = scenes.load(paths.scene_file("double_container_shock"))
     nominal = chain.build(scene)
-    a, b = ensembles.draw(scene, 3, CONFIG), ensembles.draw(scene, 3, CONFIG)
+    a, b = realisations.draw(scene, 3, CONFIG), realisations.draw(scene, 3, CONFIG)
     np.testing.assert_array_equal(a.mass, b.mass)  # same seed, realisation and scene
     assert a.velocity[0] == b.velocity[0]
-    other = ensembles.draw(scene, 4, CONFIG)
+    other = realisations.draw(scene, 4, CONFIG)
     assert other.velocity[0] != a.velocity[0]
     # 64 draws of the speed: their relative spread is the configured one; 4 standard
     # errors (sd / sqrt(2 n)) of slack for the sample's own scatter
-    speeds = np.array([ensembles.draw(scene, i, CONFIG).velocity[0] for i in range(64)])
+    speeds = np.array([realisations.draw(scene, i, CONFIG).velocity[0] for i in range(64)])
     spread = np.std(speeds / nominal.velocity[0] - 1.0)
     assert spread == pytest.approx(CONFIG["striker_speed_spread"], rel=4 / np.sqrt(128))
     # PTFE beads vary more than steel ones, as configured (every bead drawn on its own)
     ratio = a.mass[1:] / nominal.mass[1:] - 1.0
     soft = np.array([m == "ptfe" for m in a.material[1:]])
     assert np.std(ratio[soft]) > 3 * np.std(ratio[~soft]) > 0
-    still = ensembles.draw(scene, 3, {**CONFIG, "striker_speed_spread": 0.0,
+    still = realisations.draw(scene, 3, {**CONFIG, "striker_speed_spread": 0.0,
                                       "bead_mass_spread": {}})
     np.testing.assert_array_equal(still.mass, nominal.mass)  # exact: factors of 1.0
     np.testing.assert_array_equal(still.position, nominal.position)
@@ -67,8 +68,8 @@ def test_a_claim_is_decided_on_the_fraction_of_realisations_where_it_holds():
 
 def test_two_sample_tests_tell_one_distribution_from_two():
     rng = np.random.default_rng(1)
-    same = ensembles.two_sample(rng.normal(0, 1, 8), rng.normal(0, 1, 64))
-    apart = ensembles.two_sample(rng.normal(5, 1, 8), rng.normal(0, 1, 64))
+    same = statistics.two_sample(rng.normal(0, 1, 8), rng.normal(0, 1, 64))
+    apart = statistics.two_sample(rng.normal(5, 1, 8), rng.normal(0, 1, 64))
     # 0.01: five standard deviations apart, 8 against 64 samples, the p-values are ~1e-6
     assert apart["mann_whitney_p"] < 0.01 and apart["kolmogorov_smirnov_p"] < 0.01
     assert same["mann_whitney_p"] > 0.01 and same["n"] == [8, 64]

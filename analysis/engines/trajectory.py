@@ -5,11 +5,6 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-ENGINES = ("reference", "lammps")  # the codes that produce a Trajectory
-# The time integrators: velocity Verlet (both engines; LAMMPS' fix nve), the fourth-order
-# symplectic triple-jump composition of it (reference), the adaptive DOP853 (reference).
-INTEGRATORS = ("verlet", "yoshida4", "adaptive")
-
 
 @dataclass(frozen=True, eq=False)
 class Trajectory:

@@ -20,12 +20,18 @@ removes the static load's work, which the body-force potential balances in the t
 the section energies of a column at rest are exactly zero and they are never negative.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
 
 from analysis.engines.trajectory import Trajectory
 from analysis.model import hertz
 from analysis.model.chain import ChainModel
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def contact_overlap(model: ChainModel, traj: Trajectory) -> np.ndarray:
@@ -117,6 +123,7 @@ def signals(model: ChainModel, traj: Trajectory) -> pd.DataFrame:
     for name, bead in model.scene.sensors.items():
         columns[f"{name}_N"] = sensor_force(model, traj, bead)
     columns.update(energies(model, traj))
+    import pandas as pd  # here: the claims and the Snakefile import this module without pandas
     return pd.DataFrame(columns)
 
 

@@ -5,15 +5,19 @@ A run source answers ``model(scene)``, ``trajectory(scene, engine)`` and
 held in memory (``MemoryRuns``), so claims and figures work on either.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
-import pandas as pd
 
 from analysis.engines.trajectory import Trajectory
 from analysis.measure import observables
 from analysis.model.chain import ChainModel
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 class RunSource(Protocol):

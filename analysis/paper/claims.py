@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analysis.engines.trajectory import ENGINES
+from analysis.engines import ENGINES
 from analysis.measure import metrics, observables
 from analysis.measure.runs import Run, RunSource, run_of
 from analysis.model import hertz

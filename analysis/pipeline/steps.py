@@ -249,8 +249,8 @@ def scene_figures(scene_path, results, out_dir, comparison=None) -> None:
 def summary_figures(name, results, out_dir, scenes_dir=paths.SCENES, scene_names=None) -> None:
     """One figure across scenes (a key of analysis.paper.figures.SUMMARY_FIGURES) of the given
     scenes, by default those of scenes_dir whose figures key lists it."""
-    from analysis.paper import figures
     from analysis.measure.results import Results
+    from analysis.paper import figures
     figures.summary_figure(Results(results, scenes_dir=scenes_dir), name, Path(out_dir) / name,
                            scene_names, scenes_dir)
 
@@ -305,10 +305,10 @@ def ensembles(results, scene_names, config_path, out_dir, scenes_dir=paths.SCENE
                          config_path)
     record, bands = study.study(scenes, chaotic, config, lammps=runner.lammps_in_scratch)
     out_dir = Path(out_dir)
-    write_json(out_dir / "ensembles.json", record)
+    write_json(out_dir / paths.ENSEMBLES_RECORD, record)
     figures.ensemble_bands(bands, list(record["scenes"]),
                            {n: comparisons[n]["predictability_horizon_s"] for n in chaotic},
-                           out_dir / "bands")
+                           out_dir / paths.ENSEMBLES_FIGURE)
     return record
 
 
@@ -384,6 +384,7 @@ def design_rank(config_path, parts, out_dir) -> dict:
     from analysis import progress, provenance
     from analysis.errors import InputError
     from analysis.files import write_text
+    from analysis.setup import scenes
     from analysis.studies.design import search as design_search
     from analysis.studies.design import space as design
     config = design.load_config(config_path)
@@ -405,8 +406,8 @@ def design_rank(config_path, parts, out_dir) -> dict:
             row = values.get(rank)
             timestep = design_search.recommended(scene, config["timestep_tolerance"])
             written = scene.with_run(timestep=timestep["used_timestep_s"])
-            path = out_dir / "scenes" / f"{name}.yaml"
-            write_text(path, design.scene_yaml(written))
+            path = out_dir / paths.DESIGN_SCENES / f"{name}.yaml"
+            write_text(path, scenes.dump(written))
             merged["scenes"][name] = {
                 "path": str(path), "rank": rank, "timestep": timestep,
                 "reproduces_search": design_search.reproduces(config, loading, written.with_run(
@@ -416,7 +417,7 @@ def design_rank(config_path, parts, out_dir) -> dict:
         progress.note(f"design: {loading}: {merged['candidates']} candidates; best "
                       f"{best['arrangement']} wall peak {best['wall_peak_N']:.4g} N")
     search["provenance"] = provenance.record(config_path, paths.MATERIALS)
-    write_json(out_dir / "search.json", search)
+    write_json(out_dir / paths.DESIGN_SEARCH, search)
     return search
 
 
@@ -445,24 +446,24 @@ def design(config_path, results, out_dir) -> dict:
     from analysis.studies.design import space as study
     config = study.load_config(config_path)
     out_dir = Path(out_dir)
-    search = json.loads((out_dir / "search.json").read_text())
-    runs = Results(results, scenes_dir=out_dir / "scenes")
+    search = json.loads((out_dir / paths.DESIGN_SEARCH).read_text())
+    runs = Results(results, scenes_dir=out_dir / paths.DESIGN_SCENES)
     # the realisations of this search's scenes under its ensemble loadings (not every file
     # the folder may hold from an earlier study)
-    ensembles = {name: json.loads((out_dir / "ensembles" / f"{name}.json").read_text())
+    ensembles = {name: json.loads((out_dir / paths.DESIGN_ENSEMBLES / f"{name}.json").read_text())
                  for merged in search["loadings"].values() if merged["ensemble"]
                  for name in merged["scenes"]}
     gathered = design_results.gather(config, search, runs, ensembles)
-    atomic_write(out_dir / "ranking.csv",
+    atomic_write(out_dir / paths.DESIGN_RANKING,
                  lambda tmp: pd.DataFrame(design_results.arrays_for_csv(gathered["rows"]))
                  .to_csv(tmp, index=False))
     record = {"search": search, **gathered, "ensembles": ensembles,
               "paragraph": design_results.paragraph(config, search, gathered),
               "provenance": provenance.record(config_path, paths.MATERIALS)}
     del record["rows"]
-    write_json(out_dir / "design.json", record)
+    write_json(out_dir / paths.DESIGN_RECORD, record)
     figures.design_space_time(runs, design_results.figure_scenes(config, search),
-                              out_dir / "space_time")
+                              out_dir / paths.DESIGN_FIGURE)
     for line in record["paragraph"]:
         progress.note(f"design: {line}")
     return record

@@ -11,7 +11,7 @@ from analysis.files import write_json, write_text
 from analysis.measure import compare, metrics, observables
 from analysis.paper import claims, claims_timestep
 from analysis.studies.accuracy import report as accuracy_report
-from analysis.studies.design import results as design_results
+from analysis.studies.design import report as design_report
 from analysis.studies.disagreements import report as disagreements_report
 from analysis.studies.dissipation import report as dissipation_report
 from analysis.templating import render
@@ -102,7 +102,7 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
     comparisons = [results.comparison(s) for s in scenes]
     horizons = {c["scene"]: c["predictability_horizon_s"] for c in comparisons if c["chaotic"]}
     root = Path(out).parent
-    ensembles = paths.ensembles_file(root, "ensembles.json")
+    ensembles = paths.ensembles_file(root, paths.ENSEMBLES_RECORD)
     record = json.loads(ensembles.read_text()) if ensembles.is_file() else None
     rows = on_ensembles(with_timestep_checks(claims.evaluate(results, set(scenes), horizons),
                                              paths.claims_timestep(root)), record)
@@ -131,7 +131,7 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
         "disagreements": (disagreements_report.context(results.root, out)
                           if hasattr(results, "root") else None),
         # the design study's section (`snakemake design`), when it has run
-        "design": (design_results.report_context(results.root, out)
+        "design": (design_report.report_context(results.root, out)
                    if hasattr(results, "root") else None),
     }, rows
 

@@ -3,13 +3,16 @@
 ``load`` validates the file against the closed schema inputs/schemas/scene.schema.json,
 then checks what a schema cannot (materials exist, bead numbers are in the chain, the
 output interval is a whole number of timesteps), and returns a frozen ``Scene``.
-``figure_scenes`` reads which scenes each figure across scenes shows (their ``figures`` key).
+``figure_scenes`` reads which scenes each figure across scenes shows (their ``figures`` key);
+``dump`` writes a Scene back as a file that loads to the same scene.
 Lengths in m, masses in kg, forces in N, times in s; bead 1 is the top bead.
 """
 
 import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+
+import yaml
 
 from analysis.errors import InputError
 from analysis.paths import MATERIALS
@@ -249,3 +252,40 @@ def figure_scenes(files) -> dict[str, list[str]]:
         for figure in load(path).figures:
             chosen.setdefault(figure, []).append(Path(path).stem)
     return chosen
+
+
+def dump(scene: Scene) -> str:
+    """A scene's file, in the keys of inputs/schemas/scene.schema.json: ``load`` of it gives
+    the same scene, every number to the last bit (floats written by repr)."""
+    striker = {"material": scene.striker.material.name, "mass": scene.striker.mass}
+    if scene.striker.drop_height is not None:
+        striker["drop_height"] = scene.striker.drop_height
+    else:
+        striker["velocity"] = scene.striker.velocity
+    if scene.striker.tip_radius is not None:
+        striker["tip_radius"] = scene.striker.tip_radius
+    data = {"name": scene.name, "description": scene.description,
+            "bead_diameter": scene.bead_diameter,
+            "chain": [{"material": s.material.name, "count": s.count, "mass": s.mass}
+                      for s in scene.chain],
+            "striker": striker}
+    if scene.wall is not None:
+        data["wall"] = {"material": scene.wall.name}
+    if scene.gravity is not None:
+        data["gravity"] = scene.gravity
+    if scene.added_force is not None:
+        data["added_force"] = {"beads": list(scene.added_force.beads),
+                               "force": scene.added_force.force}
+    if scene.dissipation is not None:
+        data["dissipation"] = {"law": scene.dissipation.law,
+                               "coefficient": scene.dissipation.coefficient}
+        if scene.dissipation.pairs:
+            data["dissipation"]["pairs"] = {
+                "-".join(sorted(pair, key=lambda n: (n == WALL, n)) * (2 if len(pair) == 1 else 1)): eta
+                for pair, eta in scene.dissipation.pairs.items()}
+    data["sensors"] = dict(scene.sensors)
+    data["run"] = {"duration": scene.run.duration, "timestep": scene.run.timestep,
+                   "output_interval": scene.run.output_interval}
+    if scene.figures:
+        data["figures"] = list(scene.figures)
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)

@@ -149,11 +149,6 @@ def cost_vs_n(costs: pd.DataFrame, base: Path):
     return save(fig, base)
 
 
-FIGURES = {"error_vs_cost": "Error against wall-clock time", "orders": "Observed orders",
-           "output_interval": "Wall peak against output interval",
-           "cost_vs_n": "Cost against chain length"}
-
-
 def write_all(table: pd.DataFrame, config: dict, costs: pd.DataFrame, out: Path) -> list[Path]:
     out = Path(out)
     return (error_vs_cost(table, config["targets"], out / "error_vs_cost")

@@ -8,11 +8,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from analysis import paths
+from analysis import paths, runner
 from analysis.captions import caption
 from analysis.measure import accuracy
 from analysis.measure.auto_timestep import error_model
-from analysis.studies.accuracy.figures import FIGURES, METHOD_STYLE, QUANTITIES
+from analysis.studies.accuracy import FIGURES
+from analysis.studies.accuracy.figures import METHOD_STYLE, QUANTITIES
 
 
 def _method(engine: str, integrator: str) -> str:
@@ -175,7 +176,7 @@ def context(root, out: Path) -> dict | None:
     table = pd.read_csv(table_path)
     config = json.loads(paths.accuracy_file(root, "study.json").read_text())
     targets = config["targets"]
-    timestep_targets = sorted({*targets, 1e-4}, reverse=True)  # and simulate's default
+    timestep_targets = sorted({*targets, runner.TOLERANCE}, reverse=True)  # and simulate's default
     converged = json.loads(paths.accuracy_file(root, "converged.json").read_text())
     fresh = json.loads(paths.accuracy_file(root, "error_model.json").read_text())
     kept = error_model()

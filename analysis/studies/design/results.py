@@ -13,13 +13,12 @@ and two-sample tests say whether the engines draw from one distribution.
 
 import numpy as np
 
-from analysis.measure import batch_outcomes, observables
+from analysis.engines import ENGINES
+from analysis.measure import batch_outcomes, observables, statistics
 from analysis.studies.design import space as design
 from analysis.studies.design.search import STATISTICS
 from analysis.studies.design.space import scene_name
-from analysis.studies.ensembles import study as ensembles
 
-ENGINES = ("reference", "lammps")
 ENSEMBLE_SAMPLES = 100  # output samples of a LAMMPS realisation at most: its wall peak is tracked
 # over every step whatever the output interval, and writing and reading 10^4 dump frames of
 # every contact took half of each run's 7 s
@@ -41,7 +40,7 @@ def ensemble(config: dict, loading: str, scene, lammps) -> dict:
     stat = STATISTICS[spec["statistic"]]
     record = {"scene": scene.name, "statistic": spec["statistic"],
               "reference": {"wall_peak_N": reference, "statistic_N": float(stat(reference)),
-                            "quantiles_N": ensembles.quantiles(reference),
+                            "quantiles_N": statistics.quantiles(reference),
                             # over the realisations LAMMPS ran, for a like-for-like comparison
                             "statistic_on_lammps_realisations_N":
                                 float(stat(reference[:len(lmp)])) if lmp else None},
@@ -50,7 +49,7 @@ def ensemble(config: dict, loading: str, scene, lammps) -> dict:
               "paired_relative_difference": [abs(a - b) / b for a, b in
                                              zip(lmp, reference[:len(lmp)], strict=True)]}
     if len(lmp) >= 2:
-        record["same_distribution"] = ensembles.two_sample(lmp, reference)
+        record["same_distribution"] = statistics.two_sample(lmp, reference)
     return record
 
 
@@ -193,20 +192,3 @@ def figure_scenes(config: dict, search: dict) -> list[tuple[str, str]]:
 def arrays_for_csv(rows: list[dict]) -> list[dict]:
     """The ranking's flat rows (lists dropped)."""
     return [{k: v for k, v in r.items() if not isinstance(v, list | dict | np.ndarray)} for r in rows]
-
-
-def report_context(root, out) -> dict | None:
-    """The report's design section: design.json with its figure; None when the design study
-    has not run (`snakemake design`)."""
-    import json
-    from pathlib import Path
-
-    from analysis import paths
-    from analysis.captions import caption
-    record_path = paths.design_dir(root) / "design.json"
-    if not record_path.is_file():
-        return None
-    record = json.loads(record_path.read_text())
-    return {**record, "figure": str((paths.design_dir(root) / "space_time.png")
-                                    .relative_to(Path(out).parent)),
-            "caption": caption("design_space_time"), "agree_rel": AGREE_REL}

@@ -31,12 +31,9 @@ import math
 from dataclasses import replace
 from itertools import combinations
 
-import yaml
-
 from analysis import paths
 from analysis.engines import cost
 from analysis.errors import InputError
-from analysis.model import chain, realisations
 from analysis.setup import scenes
 from analysis.setup.materials import load_materials
 from analysis.setup.scenes import Scene, Section
@@ -268,38 +265,13 @@ def runs_per_candidate(config: dict, loading: str) -> int:
     return spec["ensemble"]["realisations"] if "ensemble" in spec else 1
 
 
-def models(config: dict, loading: str, scene: Scene) -> list[chain.ChainModel]:
-    """The runs that judge a scene under a loading: the scene itself, or its realisations."""
+def models(config: dict, loading: str, scene: Scene) -> list:
+    """The runs that judge a scene under a loading (ChainModels): the scene itself, or its
+    realisations. (The model is imported here: the study's plan, load_config and jobs, is
+    what the Snakefile reads, without numpy.)"""
+    from analysis.model import chain, realisations
     spec = config["loadings"][loading]
     if "ensemble" not in spec:
         return [chain.build(scene)]
     return [realisations.draw(scene, r, spec["draws"], stream=DRAW_STREAM)
             for r in range(runs_per_candidate(config, loading))]
-
-
-def scene_yaml(scene: Scene) -> str:
-    """A scene's file, in the keys of inputs/schemas/scene.schema.json (repr floats: it loads
-    back to the same numbers)."""
-    striker = {"material": scene.striker.material.name, "mass": scene.striker.mass}
-    if scene.striker.drop_height is not None:
-        striker["drop_height"] = scene.striker.drop_height
-    else:
-        striker["velocity"] = scene.striker.velocity
-    if scene.striker.tip_radius is not None:
-        striker["tip_radius"] = scene.striker.tip_radius
-    data = {"name": scene.name, "description": scene.description,
-            "bead_diameter": scene.bead_diameter,
-            "chain": [{"material": s.material.name, "count": s.count, "mass": s.mass}
-                      for s in scene.chain],
-            "striker": striker}
-    if scene.wall is not None:
-        data["wall"] = {"material": scene.wall.name}
-    if scene.gravity is not None:
-        data["gravity"] = scene.gravity
-    if scene.added_force is not None:
-        data["added_force"] = {"beads": list(scene.added_force.beads),
-                               "force": scene.added_force.force}
-    data["sensors"] = scene.sensors
-    data["run"] = {"duration": scene.run.duration, "timestep": scene.run.timestep,
-                   "output_interval": scene.run.output_interval}
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)

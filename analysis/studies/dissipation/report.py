@@ -9,8 +9,7 @@ stated in advance (CALIBRATED): that row is the calibration, not a test.
 
 from dataclasses import replace
 
-from analysis.engines import reference
-from analysis.engines.trajectory import ENGINES
+from analysis.engines import ENGINES, reference
 from analysis.measure import observables
 from analysis.measure.runs import RunSource
 from analysis.model import chain

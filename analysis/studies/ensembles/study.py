@@ -29,10 +29,10 @@ import numpy as np
 from analysis.engines import reference
 from analysis.measure import metrics, observables
 from analysis.measure.runs import MemoryRuns
+from analysis.measure.statistics import QUANTILES, quantiles, two_sample
 from analysis.model.realisations import draw
 from analysis.paper import claims
 
-QUANTILES = (0.1, 0.5, 0.9)  # the range (10-90 %) and the median reported
 # The wall force oscillates too fast for a band of its samples to be read: the bands show its
 # envelope, the largest dynamic wall force over a sliding window of this length (s).
 ENVELOPE_WINDOW = 50e-6
@@ -83,19 +83,6 @@ def run(scenes: dict, used: list, config: dict, engine: str, count: int, simulat
             for claim in used:
                 values[claim.key].append(claims.measure(claim, runs, engine))
     return per_scene, values
-
-
-def quantiles(samples) -> list[float]:
-    return [float(q) for q in np.quantile(np.asarray(samples, dtype=float), QUANTILES)]
-
-
-def two_sample(a, b) -> dict:
-    """Whether two samples (LAMMPS', the reference's) come from one distribution: the
-    p-values of the Mann-Whitney U and the Kolmogorov-Smirnov tests."""
-    from scipy import stats
-    return {"mann_whitney_p": float(stats.mannwhitneyu(a, b).pvalue),
-            "kolmogorov_smirnov_p": float(stats.ks_2samp(a, b).pvalue),
-            "n": [len(a), len(b)]}
 
 
 def claim_summary(claim, samples: list[tuple], config: dict) -> dict:

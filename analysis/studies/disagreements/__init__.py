@@ -1,0 +1,1 @@
+"""Each disagreement with the paper examined by runs (inputs/studies/disagreements.yaml)."""
