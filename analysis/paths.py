@@ -16,10 +16,14 @@ Outputs go under a results root (``results/`` in the pipeline), laid out as
     <root>/logs/<scene>/<step>.log
     <root>/accuracy/scenes/<scene>.csv, <scene>.json   (the accuracy study, per scene)
     <root>/accuracy/accuracy.csv, converged.json, error_model.json, study.json, cost_vs_n.csv,
-                    claims_timestep.json,
+                    claims_timestep.json, <figure>.png|.pdf
     <root>/ensembles/ensembles.json, bands.png|.pdf  (the chaotic scenes' ensembles)
-                    <figure>.png|.pdf
     <root>/disagreements/<study>.json, <study>.png|.pdf   (each disagreement with the paper)
+    <root>/design/<loading>/batches/<job>.json, search.json, scenes/<name>.yaml,
+                 ensembles/<name>.json, ranking.csv, design.json, space_time.png  (the search)
+
+Each study writes into its folder (accuracy, ensembles, disagreements, design); the code of
+each is the sub-package of the same name in analysis/studies/ (docs/layout.md).
 
 A *run* is one engine's integration of a scene: ``reference``, ``lammps``, or
 ``perturbed`` (the reference with the striker's speed perturbed, analysis.measure.compare).

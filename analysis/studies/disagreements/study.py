@@ -30,24 +30,13 @@ from analysis.paper import claims
 from analysis.setup import scenes
 from analysis.setup.scenes import Scene, Section
 from analysis.setup.schema import load_validated
+from analysis.studies.disagreements import STUDY_CLAIMS, study_scenes  # noqa: F401
 
 CLAIMS = {c.key: c for c in claims.CLAIMS}
 SCHEMA = "disagreements.schema.json"
-# The claims each study examines (the first) and the claims whose scenes or measures it uses.
-STUDY_CLAIMS = {
-    "alternating": ("alternating_worse", "alternating_no_reflections"),
-    "gravity": ("gravity_weak", "incident_amplitude"),
-    "precompression": ("precompression_peak", "precompression_impulse", "precompression_pulses"),
-    "steel_speed": ("steel_speed", "incident_amplitude"),
-}
 # The alternating chain against the double container under each striker: the claims whose
 # scenes are (the alternating chain, the double container) with that striker.
 LOADINGS = {"shock": "alternating_worse", "solitary": "alternating_no_reflections"}
-
-
-def study_scenes() -> list[str]:
-    """The scene files (stems) the studies start from: their claims' scenes."""
-    return sorted({s for keys in STUDY_CLAIMS.values() for k in keys for s in CLAIMS[k].scenes})
 
 
 def holds(verdict: str) -> bool:

@@ -1,0 +1,35 @@
+# Shared by the rules: the figures to make, the environment, a scene's file, captions.
+
+from analysis.captions import caption as figure_caption
+from analysis.engines import ENGINES
+from analysis.pipeline.dependencies import module_files, step_files
+
+# A figure across scenes is made when a selected scene lists it.
+SUMMARY_PNGS = [str(paths.summary_figure(R, name, "png")) for name in FIGURE_SCENES]
+SCENE_PNGS = [
+    str(paths.scene_figure(R, scene, name, "png"))
+    for scene in SCENES
+    for name in ("forces", "space_time")
+]
+ENV = "envs/pipeline.yaml"
+SCENE = "inputs/scenes/{scene}.yaml"
+
+
+def scene_input(wildcards):
+    """A scene's file: inputs/scenes/, or the design search's results/design/scenes/."""
+    if wildcards.scene in ALL_SCENES:
+        return SCENE.format(scene=wildcards.scene)
+    return str(paths.design_scene(R, wildcards.scene))
+
+
+def lammps_file(name):
+    return paths.lammps_file(R, "{scene}", name)
+
+
+wildcard_constraints:
+    scene=NAME.pattern,
+
+
+def caption(figure):
+    """A figure's caption file (templates/captions/), for its entry in the HTML report."""
+    return str(paths.caption(figure).relative_to(paths.REPO))
