@@ -11,7 +11,8 @@ SCENE_PNGS = [
     for scene in SCENES
     for name in ("forces", "space_time")
 ]
-ENV = "envs/pipeline.yaml"
+# Paths of conda: and caption= are relative to the rule file that names them (rules/).
+ENV = "../envs/pipeline.yaml"
 SCENE = "inputs/scenes/{scene}.yaml"
 
 
@@ -32,4 +33,4 @@ wildcard_constraints:
 
 def caption(figure):
     """A figure's caption file (templates/captions/), for its entry in the HTML report."""
-    return str(paths.caption(figure).relative_to(paths.REPO))
+    return str(Path("..") / paths.caption(figure).relative_to(paths.REPO))
