@@ -85,11 +85,10 @@ def test_a_bad_ensembles_file_is_one_line_naming_the_key(tmp_path):
 
 
 def test_ensembles_past_the_time_limit_are_refused_before_any_run(tmp_path):
-    from analysis.pipeline import steps
     loaded = {n: scenes.load(paths.scene_file(n)) for n in PAPER}
     names, _ = ensembles.ensemble_scenes({"double_container_shock"}, PAPER)
-    steps._check_ensemble_cost(loaded, names, CONFIG, paths.ENSEMBLE_STUDY)  # the default runs
+    ensembles.check_cost(loaded, names, CONFIG, paths.ENSEMBLE_STUDY)  # the default runs
     huge = {**CONFIG, "realisations": 10**8}
     with pytest.raises(InputError) as raised:
-        steps._check_ensemble_cost(loaded, names, huge, paths.ENSEMBLE_STUDY)
+        ensembles.check_cost(loaded, names, huge, paths.ENSEMBLE_STUDY)
     assert "realisations" in str(raised.value) and "over the limit" in str(raised.value)

@@ -275,20 +275,6 @@ def claims_timestep(scene_names, out, scenes_dir=paths.SCENES) -> list[dict]:
     return rows
 
 
-def _check_ensemble_cost(scenes: dict, names: list[str], config: dict, config_path,
-                         max_hours: float = MAX_HOURS) -> None:
-    """Refuse ensembles estimated (analysis.engines.cost) to take longer than max_hours."""
-    from analysis.engines import cost
-    from analysis.errors import InputError
-    hours = sum(config["realisations"] * cost.seconds(scenes[n], "reference")
-                + config["lammps_realisations"] * cost.seconds(scenes[n], "lammps")
-                for n in names) / 3600.0
-    if hours > max_hours:
-        raise InputError(config_path, "realisations", f"the ensembles of {len(names)} scenes "
-                         f"would take about {hours:.3g} h, over the limit of {max_hours:g} h",
-                         "give fewer realisations or lammps_realisations")
-
-
 def ensembles(results, scene_names, config_path, out_dir, scenes_dir=paths.SCENES) -> dict:
     """The ensembles of the chaotic scenes (those whose comparison says chaotic) and of the
     scenes of the claims that use them (analysis.studies.ensembles.study): ensembles.json and the
@@ -301,7 +287,7 @@ def ensembles(results, scene_names, config_path, out_dir, scenes_dir=paths.SCENE
     comparisons = {n: runs.comparison(n) for n in scene_names}
     chaotic = {n for n, c in comparisons.items() if c["chaotic"]}
     scenes = {n: runner.load_scene(paths.scene_file(n, scenes_dir)) for n in scene_names}
-    _check_ensemble_cost(scenes, study.ensemble_scenes(chaotic, set(scenes))[0], config,
+    study.check_cost(scenes, study.ensemble_scenes(chaotic, set(scenes))[0], config,
                          config_path)
     record, bands = study.study(scenes, chaotic, config, lammps=runner.lammps_in_scratch)
     out_dir = Path(out_dir)
@@ -355,7 +341,7 @@ def design_job(config_path, loading: str, job: str, out, threads: int | None = N
     from analysis.studies.design import space as design
     config = design.load_config(config_path)
     names = design.jobs(config)
-    _check_loading(config, config_path, loading)
+    design.check_loading(config, config_path, loading)
     if job not in names[loading]:
         raise InputError(config_path, "loadings", f"no job {loading}/{job} in this study",
                          f"use one of its jobs ({', '.join(names[loading][:3])}, ...)")
@@ -364,17 +350,6 @@ def design_job(config_path, loading: str, job: str, out, threads: int | None = N
     progress.note(f"design: {loading}/{job}: {record['simulated']} candidates "
                   f"({record['chain_runs']} runs) in {record['wall_clock_s']:.3g} s")
     return record
-
-
-def _check_loading(config: dict, config_path, loading: str, ensemble: bool = False) -> None:
-    """Refuse, in one line, a loading the design study does not have (or, with ensemble, one
-    judged on single runs)."""
-    from analysis.errors import InputError
-    names = [n for n, spec in config["loadings"].items() if not ensemble or "ensemble" in spec]
-    if loading not in names:
-        raise InputError(config_path, "--loading", f"no loading {loading!r}"
-                         + (" with an ensemble" if ensemble else "") + " in this study",
-                         f"use one of {', '.join(names) or '(none)'}")
 
 
 def design_rank(config_path, parts, out_dir) -> dict:
@@ -427,8 +402,9 @@ def design_ensemble(scene_path, config_path, loading: str, out) -> dict:
     from analysis.studies.design import results as design_results
     from analysis.studies.design import space as design
     config = design.load_config(config_path)
-    _check_loading(config, config_path, loading, ensemble=True)
-    record = design_results.ensemble(config, loading, runner.load_scene(scene_path), runner.lammps_in_scratch)
+    design.check_loading(config, config_path, loading, ensemble=True)
+    record = design_results.ensemble(config, loading, runner.load_scene(scene_path),
+                                     runner.lammps_in_scratch)
     write_json(out, record)
     return record
 

@@ -108,6 +108,16 @@ def load_config(path=paths.DESIGN_STUDY, scenes_dir=paths.SCENES, materials_path
     return out
 
 
+def check_loading(config: dict, config_path, loading: str, ensemble: bool = False) -> None:
+    """Refuse, in one line, a loading the design study does not have (or, with ensemble, one
+    judged on single runs)."""
+    names = [n for n, spec in config["loadings"].items() if not ensemble or "ensemble" in spec]
+    if loading not in names:
+        raise InputError(config_path, "--loading", f"no loading {loading!r}"
+                         + (" with an ensemble" if ensemble else "") + " in this study",
+                         f"use one of {', '.join(names) or '(none)'}")
+
+
 def search_seconds(config: dict, loading: str) -> float:
     """The estimated reference time of one loading's search on one core (s): every exhaustive
     candidate and every annealing proposal, times its realisations."""

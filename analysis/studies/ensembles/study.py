@@ -26,7 +26,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from analysis.engines import reference
+from analysis import runner
+from analysis.engines import cost, reference
+from analysis.errors import InputError
 from analysis.measure import metrics, observables
 from analysis.measure.runs import MemoryRuns
 from analysis.measure.statistics import QUANTILES, quantiles, two_sample
@@ -44,6 +46,18 @@ def ensemble_scenes(chaotic: set[str], available: set[str]) -> tuple[list[str], 
     used = [c for c in claims.CLAIMS if set(c.scenes) & chaotic and set(c.scenes) <= available]
     names = set(chaotic) | {s for c in used for s in c.scenes}
     return sorted(names), used
+
+
+def check_cost(scenes: dict, names: list[str], config: dict, config_path,
+               max_hours: float = runner.MAX_HOURS) -> None:
+    """Refuse ensembles estimated (analysis.engines.cost) to take longer than max_hours."""
+    hours = sum(config["realisations"] * cost.seconds(scenes[n], "reference")
+                + config["lammps_realisations"] * cost.seconds(scenes[n], "lammps")
+                for n in names) / 3600.0
+    if hours > max_hours:
+        raise InputError(config_path, "realisations", f"the ensembles of {len(names)} scenes "
+                         f"would take about {hours:.3g} h, over the limit of {max_hours:g} h",
+                         "give fewer realisations or lammps_realisations")
 
 
 def scene_measures(model, traj, signals) -> dict:
