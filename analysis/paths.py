@@ -185,7 +185,7 @@ def disagreements_dir(root) -> Path:
 
 def disagreement(root, study: str, ext: str = "json") -> Path:
     """A disagreement study's results (json) or figure (png, pdf)
-    (analysis.studies.disagreements.study)."""
+    (analysis.studies.disagreements)."""
     return disagreements_dir(root) / f"{study}.{ext}"
 
 

@@ -313,32 +313,32 @@ def ensembles(results, scene_names, config_path, out_dir, scenes_dir=paths.SCENE
 
 
 def disagreements(config_path, results, studies=None, scenes_dir=paths.SCENES) -> dict:
-    """The disagreement studies (analysis.studies.disagreements.study), all or those named: each
-    study's result (JSON, with its wall-clock time and provenance) and figure (PNG and PDF)
-    under results/disagreements/; returns each study's wall-clock time (s), also printed."""
+    """The disagreement studies (the registry analysis.studies.disagreements), all or those
+    named: each study's result (JSON, with its wall-clock time and provenance) and figure (PNG
+    and PDF) under results/disagreements/; returns each study's wall-clock time (s), also printed."""
     import time
 
     from analysis import progress, provenance
     from analysis.errors import InputError
-    from analysis.studies.disagreements import figures as disagreements_figures
-    from analysis.studies.disagreements import study
-    config = study.load_config(config_path, scenes_dir)
-    names = list(studies or study.STUDIES)
-    unknown = [n for n in names if n not in study.STUDIES]
+    from analysis.studies.disagreements import STUDIES, module, study_scenes
+    from analysis.studies.disagreements.common import load_config
+    config = load_config(config_path, scenes_dir)
+    names = list(studies or STUDIES)
+    unknown = [n for n in names if n not in STUDIES]
     if unknown:
         raise InputError(config_path, "--studies", f"unknown study {', '.join(unknown)}",
-                         f"choose from {', '.join(study.STUDIES)}")
+                         f"choose from {', '.join(STUDIES)}")
     inputs = [config_path, paths.MATERIALS,
-              *(paths.scene_file(s, scenes_dir) for s in study.study_scenes())]
+              *(paths.scene_file(s, scenes_dir) for s in study_scenes())]
     times, began = {}, time.perf_counter()
     for name in names:
+        study = module(name)
         start = time.perf_counter()
-        result = study.STUDIES[name](config[name], scenes_dir)
+        result = study.run(config[name], scenes_dir)
         times[name] = result["wall_clock_s"] = time.perf_counter() - start
         result["provenance"] = provenance.record(*inputs)
         write_json(paths.disagreement(results, name), result)
-        disagreements_figures.FIGURES[name](result, paths.disagreement(results, name, "png")
-                                            .with_suffix(""))
+        study.figure(result, paths.disagreement(results, name, "png").with_suffix(""))
         progress.note(f"disagreements: {name}: {result['runs']} reference runs in "
                       f"{times[name]:.3g} s")
     progress.note(f"disagreements: {len(names)} studies in {time.perf_counter() - began:.3g} s "

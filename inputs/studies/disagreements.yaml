@@ -1,7 +1,7 @@
 # The disagreement studies (`snakemake disagreements`, part of the default run): each row of
 # the claims table that disagrees with the paper (analysis/paper/claims.py: alternating_worse,
 # gravity_weak, precompression_peak, steel_speed) examined by reference runs that test
-# candidate explanations (analysis/studies/disagreements/study.py); the scenes are the claims' own.
+# candidate explanations (analysis/studies/disagreements/<study>.py); the scenes are the claims' own.
 # Validated against inputs/schemas/disagreements.schema.json.
 
 # The alternating chain against the double container, under both strikers (the scenes of the
