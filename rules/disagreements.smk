@@ -4,7 +4,7 @@ if DISAGREEMENTS:
 
     rule disagreements:
         # `snakemake disagreements`: each claims-table row that disagrees with the paper,
-        # examined by reference runs of its claim's scenes (analysis.studies.disagreements.study).
+        # examined by reference runs of its claim's scenes (analysis.studies.disagreements).
         input:
             config=DISAGREEMENTS_FILE,
             scenes=[SCENE.format(scene=s) for s in study_scenes()],
