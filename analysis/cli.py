@@ -19,6 +19,7 @@ from analysis import paths, runner
 from analysis.engines import ENGINES, INTEGRATORS
 from analysis.errors import EngineError, InputError, RunError
 from analysis.pipeline import steps
+from analysis.report import SECTIONS
 
 DESCRIPTION = ("Granular containers (Daraio et al., PRL 96, 058002, 2006): simulate a scene in "
                "LAMMPS or the reference integrator, and the pipeline's steps. Exit status: 0 "
@@ -126,7 +127,7 @@ def _design(args):
 
 
 def _report(args):
-    steps.report(args.results, args.scenes, args.figures, args.out, args.scenes_dir)
+    steps.report(args.results, args.scenes, args.figures, args.out, args.scenes_dir, args.pages)
 
 
 def _accuracy_scene(args):
@@ -336,6 +337,9 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                      help="figure files the report links to (default: none)")
     rep.add_argument("--out", required=True, metavar="FILE",
                      help="report (Markdown); claims.json and report.rst are written beside it")
+    rep.add_argument("--pages", nargs="*", default=[], choices=[n for n, c in SECTIONS.items() if c],
+                     metavar="SECTION", help="sections to write as pages of the HTML report, "
+                     "into report/ beside --out (default: none)")
     rep.add_argument("--scenes-dir", default=str(paths.SCENES), metavar="DIR",
                      help="folder of the scene files")
     ens = command("ensembles", _ensembles, "the chaotic scenes as ensembles of perturbed "

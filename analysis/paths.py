@@ -13,6 +13,7 @@ Outputs go under a results root (``results/`` in the pipeline), laid out as
     <root>/<scene>/figures/<name>.png|.pdf
     <root>/figures/<name>.png|.pdf                 (figures across scenes)
     <root>/report.md, <root>/report.rst (the HTML report's landing page), <root>/claims.json
+    <root>/report/<section>.html   (the HTML report's page of each section of report.md)
     <root>/logs/<scene>/<step>.log
     <root>/accuracy/scenes/<scene>.csv, <scene>.json   (the accuracy study, per scene)
     <root>/accuracy/accuracy.csv, converged.json, error_model.json, study.json, cost_vs_n.csv,
@@ -141,6 +142,11 @@ def report(root) -> Path:
 def report_page(root) -> Path:
     """The HTML report's landing page (reStructuredText: Snakemake's report renders it)."""
     return Path(root) / "report.rst"
+
+
+def report_section(root, name: str) -> Path:
+    """A section of the report as a page of the HTML report (analysis.report.SECTIONS)."""
+    return Path(root) / "report" / f"{name}.html"
 
 
 def claims(root) -> Path:

@@ -3,13 +3,15 @@
 from analysis.captions import caption as figure_caption
 from analysis.engines import ENGINES
 from analysis.pipeline.dependencies import module_files, step_files
+from analysis.plots.captions import SCENE_FIGURES, scene_caption
+from analysis.setup.scenes import load as load_scene
 
 # A figure across scenes is made when a selected scene lists it.
 SUMMARY_PNGS = [str(paths.summary_figure(R, name, "png")) for name in FIGURE_SCENES]
 SCENE_PNGS = [
     str(paths.scene_figure(R, scene, name, "png"))
     for scene in SCENES
-    for name in ("forces", "space_time")
+    for name in SCENE_FIGURES
 ]
 # Paths of conda: and caption= are relative to the rule file that names them (rules/).
 ENV = "../envs/pipeline.yaml"
@@ -34,3 +36,9 @@ wildcard_constraints:
 def caption(figure):
     """A figure's caption file (templates/captions/), for its entry in the HTML report."""
     return str(Path("..") / paths.caption(figure).relative_to(paths.REPO))
+
+
+def scene_captions(wildcards):
+    """Each of the scene's figures' caption, written from its scene file."""
+    scene = load_scene(scene_input(wildcards))
+    return {name: scene_caption(scene, name) for name in SCENE_FIGURES}

@@ -22,6 +22,19 @@ rule claims_timestep:
 DESIGN_DONE = DESIGN_JOBS and (paths.design_file(R, paths.DESIGN_RECORD)).is_file()
 
 
+from analysis.report import SECTIONS
+from analysis.setup.scenes import DAMPED
+
+# The HTML report's page of each section of report.md this run makes (analysis.report.SECTIONS);
+# the optional studies' sections only when they run.
+RUNS_OPTIONAL = {
+    "dissipation": any(s.endswith(DAMPED) and s.removesuffix(DAMPED) in SCENES for s in SCENES),
+    "disagreements": bool(DISAGREEMENTS),
+    "design": bool(DESIGN_DONE),
+}
+PAGES = [n for n, category in SECTIONS.items() if category and RUNS_OPTIONAL.get(n, True)]
+
+
 rule report:
     input:
         design=[paths.design_file(R, paths.DESIGN_RECORD), paths.design_file(R, f"{paths.DESIGN_FIGURE}.png")]
@@ -42,15 +55,24 @@ rule report:
         figures=SUMMARY_PNGS + SCENE_PNGS,
         code=step_files("report"),
     output:
-        report=report(paths.report(R), category="Report"),
+        report=paths.report(R),
         page=paths.report_page(R),
         claims=paths.claims(R),
+        **{
+            f"page_{name}": report(
+                paths.report_section(R, name),
+                category=SECTIONS[name],
+                labels={"page": SECTIONS[name]},
+            )
+            for name in PAGES
+        },
     params:
         scenes=SCENES,
+        pages=PAGES,
     log:
         paths.log(R, "report"),
     conda:
         ENV
     shell:
         "python -m analysis report --results results --scenes {params.scenes}"
-        " --figures {input.figures} --out {output.report} > {log} 2>&1"
+        " --figures {input.figures} --out {output.report} --pages {params.pages} > {log} 2>&1"

@@ -28,7 +28,7 @@ rule reference_run:
 rule lammps_run:
     # LAMMPS: render the input from the model, run lmp, parse its dumps (deleted once read,
     # unless the config's keep_dumps is true); then, in the same process, the scene's
-    # comparison with the reference runs (and their perturbed twin) and its figures.
+    # comparison with the reference runs (and their perturbed twin).
     input:
         scene=scene_input,
         reference=[
@@ -44,18 +44,6 @@ rule lammps_run:
         lammps_input=lammps_file(paths.LAMMPS_INPUT),
         lammps_log=lammps_file(paths.LAMMPS_LOG),
         comparison=paths.comparison(R, "{scene}"),
-        forces=report(
-            paths.scene_figure(R, "{scene}", "forces", "png"),
-            caption=caption("forces"),
-            category="Scenes",
-            subcategory="{scene}",
-        ),
-        space_time=report(
-            paths.scene_figure(R, "{scene}", "space_time", "png"),
-            caption=caption("space_time"),
-            category="Scenes",
-            subcategory="{scene}",
-        ),
     params:
         out=subpath(output.trajectory, parent=True),
         keep="--keep-dumps" if config.get("keep_dumps", False) else "",
@@ -68,6 +56,40 @@ rule lammps_run:
     shell:
         "python -m analysis lammps-run {input.scene} --out {params.out} --results results"
         " {params.keep} > {log} 2>&1"
+
+
+rule scene_figures:
+    # The scene's force stack and space-time map, from its runs and comparison (a chaotic
+    # scene's horizon marked); each caption written from the scene (analysis.plots.captions).
+    input:
+        scene=scene_input,
+        runs=[paths.trajectory(R, "{scene}", e) for e in ENGINES],
+        comparison=paths.comparison(R, "{scene}"),
+        code=step_files("scene_figures"),
+    output:
+        forces=report(
+            paths.scene_figure(R, "{scene}", "forces", "png"),
+            caption="../templates/captions/scene_forces.rst",
+            category="Scenes",
+            subcategory="{scene}",
+        ),
+        space_time=report(
+            paths.scene_figure(R, "{scene}", "space_time", "png"),
+            caption="../templates/captions/scene_space_time.rst",
+            category="Scenes",
+            subcategory="{scene}",
+        ),
+    params:
+        **{f"{name}_caption": (lambda w, name=name: scene_captions(w)[name])
+           for name in SCENE_FIGURES},
+        out=subpath(output.forces, parent=True),
+    log:
+        paths.log(R, "scene_figures", "{scene}"),
+    conda:
+        ENV
+    shell:
+        "python -m analysis scene-figures {input.scene} --results results --out-dir {params.out}"
+        " --comparison {input.comparison} > {log} 2>&1"
 
 
 rule summary_figures:

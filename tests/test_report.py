@@ -4,10 +4,12 @@ the runs and comparisons it is given."""
 import json
 from dataclasses import replace
 
+from analysis import paths
 from analysis.engines import reference
 from analysis.measure import compare, observables
 from analysis.measure.runs import MemoryRuns
 from analysis.pipeline.steps import write_signals
+from analysis.plots.captions import scene_caption
 from analysis.report import document as report
 
 
@@ -43,15 +45,15 @@ def test_report_quotes_the_code_and_lists_every_scene(make_model, tmp_path):
     assert "Not evaluated in this run" in text
     assert "Wall force of the uniform steel chain, solitary loading: needs uniform_steel_solitary" in text
     # the figure's heading names its scene, its caption follows it
-    assert f"### {name}: forces" in text and report.caption("forces") in text
-    assert report.caption("forces")  # the caption file exists and is not empty
+    caption = scene_caption(runs.model(name).scene, "forces")  # written from the scene
+    assert f"### {name}: forces" in text and caption in text and name.replace("_", " ") in caption.lower()
     # the provenance section names the scene file it was computed from
     assert f"`{model.scene.path}`: `" in text
 
 
-def test_report_page_is_valid_restructured_text(make_model, tmp_path):
-    """report.rst (the HTML report's first page) renders without a docutils warning: the
-    claims table is a table, not an error message in the report."""
+def test_report_page_is_valid_restructured_text_and_the_tables_are_pages(make_model, tmp_path):
+    """report.rst (the HTML report's first page) renders without a docutils warning, and each
+    section asked for is an HTML page of its own, its tables HTML tables."""
     import docutils.core
     import docutils.utils
     model = make_model(wall={"material": "steel316"})
@@ -63,9 +65,15 @@ def test_report_page_is_valid_restructured_text(make_model, tmp_path):
     runs.add(model, traj)
     runs.add(model, replace(traj, engine="lammps"))
     out, page = tmp_path / "results/report.md", tmp_path / "results/report.rst"
-    report.write(runs, [name], [], out, tmp_path / "results/claims.json", page)
+    report.write(runs, [name], [], out, tmp_path / "results/claims.json", page,
+                 ["claims", "cross_code", "design", "provenance"])
     strict = {"report_level": docutils.utils.Reporter.WARNING_LEVEL,
               "halt_level": docutils.utils.Reporter.WARNING_LEVEL}  # a warning raises
     html = docutils.core.publish_string(page.read_text(), writer="html",
                                         settings_overrides=strict)
-    assert b"<table" in html and b"Provenance" in html and b"Not evaluated" in html
+    assert b"Where to look" in html and b"Claims" in html
+    pages = {n: paths.report_section(tmp_path / "results", n).read_text()
+             for n in ("claims", "cross_code", "design", "provenance")}
+    assert "<table>" in pages["claims"] and "Not evaluated" in pages["claims"]
+    assert "<table>" in pages["cross_code"] and "Provenance" in pages["provenance"]
+    assert "no design section" in pages["design"]  # asked for, not run: the page says so

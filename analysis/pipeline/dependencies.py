@@ -40,6 +40,7 @@ DATA = {
                                        *sorted((paths.TEMPLATES / "effects").glob("*.lmp.j2"))],
     "analysis.report.document": sorted(paths.TEMPLATES.glob("report*.j2")),
     "analysis.captions": sorted(paths.CAPTIONS.glob("*.rst")),
+    "analysis.plots.captions": sorted((paths.CAPTIONS / "scene").glob("*.rst")),
     "analysis.measure.auto_timestep": [paths.ERROR_MODEL],
 }
 

@@ -149,13 +149,12 @@ def reference_run(scene_path, out, twin_out=None) -> dict:
 def lammps_run(scene_path, out, results=None, keep_dumps: bool = False) -> dict:
     """The pipeline's LAMMPS run of a scene into the run folder out (its input, data and log
     in out/run/, and its dumps with keep_dumps); with results (the root holding the scene's
-    reference runs), then the scene's comparison and figures (scene_outputs), in the same
-    process."""
+    reference runs), then the scene's comparison (compare_scene), in the same process."""
     model = runner.checked_model(runner.load_scene(scene_path), "lammps")
     summary = _write_run(model, out, lambda tmp: runner.run_lammps_engine(model, tmp / "run",
                                                                    keep_dumps=keep_dumps))
     if results is not None:
-        scene_outputs(scene_path, results)
+        compare_scene(scene_path, results)
     return summary
 
 
@@ -220,13 +219,19 @@ def _model(scene_path):
     return chain.build(runner.load_scene(scene_path))
 
 
+def compare_scene(scene_path, results) -> dict:
+    """A scene's three runs in the results root compared: its comparison.json."""
+    name = Path(scene_path).stem
+    return compare(paths.run_dir(results, name, "lammps"),
+                   paths.run_dir(results, name, "reference"),
+                   paths.run_dir(results, name, "perturbed"), paths.comparison(results, name),
+                   scene_path)
+
+
 def scene_outputs(scene_path, results) -> dict:
     """What follows a scene's three runs, in one process: the comparison, then the figures."""
     name = Path(scene_path).stem
-    result = compare(paths.run_dir(results, name, "lammps"),
-                     paths.run_dir(results, name, "reference"),
-                     paths.run_dir(results, name, "perturbed"), paths.comparison(results, name),
-                     scene_path)
+    result = compare_scene(scene_path, results)
     scene_figures(scene_path, results, paths.scene_figure(results, name, "forces", "png").parent,
                   paths.comparison(results, name))
     return result
@@ -255,15 +260,16 @@ def summary_figures(name, results, out_dir, scenes_dir=paths.SCENES, scene_names
                            scene_names, scenes_dir)
 
 
-def report(results, scene_names, figure_paths, out, scenes_dir=paths.SCENES) -> None:
-    """report.md at out, and beside it claims.json and report.rst (the HTML report's first
-    page)."""
+def report(results, scene_names, figure_paths, out, scenes_dir=paths.SCENES,
+           pages=()) -> None:
+    """report.md at out, and beside it claims.json, report.rst (the HTML report's first page)
+    and the HTML report's page of each section in pages (analysis.report.SECTIONS)."""
     from analysis.measure.results import Results
-    from analysis.report import document as paper_report
+    from analysis.report import document
     root = Path(out).parent
-    paper_report.write(Results(results, scenes_dir), list(scene_names),
-                       [Path(f) for f in figure_paths], Path(out), paths.claims(root),
-                       paths.report_page(root))
+    document.write(Results(results, scenes_dir), list(scene_names),
+                   [Path(f) for f in figure_paths], Path(out), paths.claims(root),
+                   paths.report_page(root), list(pages))
 
 
 def claims_timestep(scene_names, out, scenes_dir=paths.SCENES) -> list[dict]:

@@ -10,6 +10,8 @@ from analysis.captions import caption
 from analysis.files import write_json, write_text
 from analysis.measure import compare, metrics, observables
 from analysis.paper import claims, claims_timestep
+from analysis.plots.captions import scene_caption
+from analysis.report import HEADLINE, SECTIONS, html
 from analysis.studies.accuracy import report as accuracy_report
 from analysis.studies.design import report as design_report
 from analysis.studies.disagreements import report as disagreements_report
@@ -34,17 +36,19 @@ def docstring(function) -> str:
     return " ".join(inspect.getdoc(function).split())
 
 
-def figure(path: Path, out: Path) -> dict:
+def figure(path: Path, out: Path, results=None) -> dict:
     """A figure of the report: its title (naming its scene, for a scene's figure), its caption
-    (paths.caption of its name) and its path relative to the report."""
+    (a scene's figure: written from its scene, analysis.plots.captions, which needs results;
+    the others: paths.caption of its name) and its path relative to the report."""
     path = Path(path)
     name = path.stem
     words = name.replace("_", " ")
     # <root>/<scene>/figures/<name>.png is a scene's; <root>/figures/ and <root>/accuracy/ are not
     scene = path.parent.parent.name if path.parent.name == "figures" and \
         path.parent.parent != Path(out).parent else None
+    text = scene_caption(results.model(scene).scene, name) if scene else caption(name)
     return {"title": f"{scene}: {words}" if scene else words, "scene": scene, "name": name,
-            "caption": caption(name), "path": str(path.relative_to(Path(out).parent))}
+            "caption": text, "path": str(path.relative_to(Path(out).parent))}
 
 
 def timestep_check(row: dict | None) -> str:
@@ -114,11 +118,11 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
         "claims": rows, "comparisons": comparisons, "tolerance": compare.PEAK_TOLERANCE,
         "perturbation": compare.PERTURBATION, "departure": compare.DEPARTURE,
         "methods": [{"name": n, "text": docstring(m)} for n, m in METHODS],
-        "figures": [figure(f, out) for f in figures],
+        "figures": [figure(f, out, results) for f in figures],
         "not_evaluated": claims.not_evaluated(set(scenes)), "scenes": scenes,
         "dissipation": dissipation,
         "ensembles": None if record is None else {
-            **record, "figure": {**figure(paths.ensembles_file(root, "bands.png"), out),
+            **record, "figure": {**figure(paths.ensembles_file(root, f"{paths.ENSEMBLES_FIGURE}.png"), out),
                                  "title": "ensembles: the bands of the wall force and the "
                                           "trapped energy", "caption": caption("ensemble_bands")}},
         "provenance": provenance.record(*scene_files, paths.MATERIALS),
@@ -136,14 +140,36 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
     }, rows
 
 
+def sections(ctx: dict) -> dict[str, str]:
+    """The report's sections this context has (analysis.report.SECTIONS: a study that has not
+    run has none), each rendered to Markdown from its template, in order."""
+    present = {"dissipation": ctx["dissipation"], "accuracy": ctx["accuracy"],
+               "ensembles": ctx["ensembles"], "disagreements": ctx["disagreements"],
+               "design": ctx["design"]}
+    return {name: render(f"report_{name}.md.j2", ctx) for name in SECTIONS
+            if present.get(name, True)}
+
+
 def write(results, scenes: list[str], figures: list[Path], out: Path, claims_out: Path,
-          page_out: Path | None = None) -> None:
+          page_out: Path | None = None, pages: list[str] = ()) -> None:
     """Write the report markdown to out, the claims rows to claims_out (JSON) and, given
-    page_out, the HTML report's landing page (reStructuredText).
+    page_out, the HTML report's first page (reStructuredText) and the page of each section
+    named in pages beside it (analysis.paths.report_section; a section this run has not
+    made says so on its page).
 
     results: a RunSource that also gives ``comparison(scene)`` (analysis.measure.results)."""
     ctx, rows = context(results, scenes, figures, out)
+    parts = sections(ctx)
     write_json(claims_out, rows)
-    write_text(out, render("report.md.j2", ctx))
-    if page_out is not None:
-        write_text(page_out, render("report.rst.j2", ctx))
+    write_text(out, render("report.md.j2", {**ctx, "sections": list(parts.values())}))
+    if page_out is None:
+        return
+    root = Path(page_out).parent
+    for name in pages:
+        category = SECTIONS[name]
+        text = parts.get(name) or (f"## {category}\n\nThis run has no {category.lower()} "
+                                   "section: its study did not run on these scenes.\n")
+        write_text(paths.report_section(root, name), html.page(category, text, category))
+    headline = [r for key in HEADLINE for r in rows if r["key"] == key]
+    write_text(page_out, render("report.rst.j2", {**ctx, "headline": headline,
+                                                  "pages": [SECTIONS[n] for n in pages]}))
