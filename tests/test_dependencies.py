@@ -10,7 +10,7 @@ from analysis.pipeline import dependencies
 from analysis.pipeline.dependencies import step_files
 
 RUNS = ("reference_run", "lammps_run")
-STEPS = ("reference_run", "lammps_run", "summary_figures", "accuracy_scene", "accuracy",
+STEPS = ("reference_run", "lammps_run", "scene_figures", "summary_figures", "accuracy_scene", "accuracy",
          "ensembles", "claims_timestep", "disagreements", "design_job", "design_rank",
          "design_ensemble", "design", "report")
 
@@ -26,9 +26,16 @@ def test_editing_the_claims_replans_neither_the_runs_nor_the_design_search():
     assert {"report", "ensembles", "claims_timestep"} <= touched  # those that evaluate claims
 
 
-def test_editing_a_caption_replans_only_the_report():
-    for caption in sorted(paths.CAPTIONS.glob("*.rst")):
+def test_editing_a_caption_replans_only_what_draws_or_reports_it():
+    for caption in sorted(paths.CAPTIONS.glob("*.rst")):  # the report prints these
         assert replanned(str(caption.relative_to(paths.REPO))) == {"report"}, caption.name
+    # Written from each scene: the report prints them, and the Snakefile passes them to the
+    # rule scene_figures as params (Snakemake reruns a rule whose params change): the rule that
+    # draws them, and no run.
+    scene = sorted((paths.CAPTIONS / "scene").glob("*.rst"))
+    assert scene
+    for caption in scene:
+        assert replanned(str(caption.relative_to(paths.REPO))) == {"report"}
 
 
 def test_editing_the_reference_kernel_replans_every_reference_run():
