@@ -1,48 +1,31 @@
-"""Screenshot of the HTML report as a reader first sees it: its first page, taken with
-headless Chromium (Debian: apt-get install chromium).
-
-The report is one page that draws itself with JavaScript (the virtual-time budget lets it
-finish) in a tall window, cropped to its top: in a short window Chromium shows the middle
-of the first page's column.
+"""Screenshots of the HTML report as a reader sees it in a laptop's window (1366x768): its
+first page, and its Claims page opened from the menu (Playwright on Debian's chromium:
+`make test-browser` installs both).
 
 Run: .venv/bin/python docs/screenshot.py [results/report.html] [docs/report.png]
+(the Claims page is written beside it, as report_claims.png)
 """
 
-import shutil
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
-import numpy as np
-from PIL import Image
+from playwright.sync_api import sync_playwright
 
-WIDTH, TALL, KEPT = 1400, 16000, 2600  # px: the window (taller than the page), the top kept
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from tests import browser  # noqa: E402  (the report's browser helpers, shared with its test)
 
 
 def main(report="results/report.html", out="docs/report.png") -> None:
-    browser = next((b for b in ("chromium", "chromium-browser", "google-chrome")
-                    if shutil.which(b)), None)
-    if browser is None:
-        sys.exit("error: no chromium on PATH; fix: apt-get install chromium")
-    report = Path(report).resolve()
+    report, out = Path(report), Path(out)
     if not report.is_file():
         sys.exit(f"error: {report}: no such file; fix: run make reproduce first")
-    with tempfile.TemporaryDirectory() as tmp:
-        shot = Path(tmp) / "full.png"
-        subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu",
-                        "--disable-background-networking", "--disable-dev-shm-usage",
-                        "--hide-scrollbars", f"--window-size={WIDTH},{TALL}",
-                        "--virtual-time-budget=15000", f"--screenshot={shot}",
-                        report.as_uri()], check=True, capture_output=True)
-        with Image.open(shot) as image:
-            # the first page starts below an empty band the size of the window's excess
-            # the first row with text in the page's text column (right of the menu, left of
-            # the rule graph), less a margin
-            dark = np.asarray(image.convert("L"))[:, 300:700].min(axis=1) < 128
-            top = max(int(np.argmax(dark)) - 40, 0)
-            image.crop((0, top, WIDTH, top + KEPT)).save(out)
-    print(f"wrote {out}")
+    with sync_playwright() as playwright:
+        chromium, page = browser.open_report(playwright, report)
+        page.screenshot(path=str(out))
+        browser.open_category(page, "Claims")
+        page.screenshot(path=str(out.with_name(f"{out.stem}_claims.png")))
+        chromium.close()
+    print(f"wrote {out} and {out.with_name(f'{out.stem}_claims.png')}")
 
 
 if __name__ == "__main__":
