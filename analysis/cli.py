@@ -1,10 +1,14 @@
-"""Command line: ``granular-containers simulate SCENE --engine reference|lammps --out DIR``
+"""Command line: ``granular-containers run SCENE --out DIR`` (both engines, compared and
+plotted), ``simulate SCENE --engine reference|lammps --out DIR``, ``plot DIR``, ``calibrate``
 (the installed command; ``python -m analysis`` is the same from a source checkout).
 
-The other commands are the pipeline's steps, one per Snakemake rule, each a function of
-analysis.pipeline.steps. User mistakes (a bad scene, a bad option) exit with status 2 and
-one line naming the file, the key and the fix; an engine failure exits with status 1 and
-the engine's own error text.
+The pipeline's steps, one per Snakemake rule, each a function of analysis.pipeline.steps,
+are ``step NAME ...``; each also answers to its own name at the top level (``python -m
+analysis reference-run ...``, as the rule files call them), hidden from the top-level help.
+argparse cannot hide a sub-command (help=SUPPRESS prints "==SUPPRESS==" in its place and
+lists it in an unknown command's error), so main() routes those names to ``step`` itself.
+User mistakes (a bad scene, a bad option) exit with status 2 and one line naming the file,
+the key and the fix; an engine failure exits with status 1 and the engine's own error text.
 """
 
 import argparse
@@ -21,15 +25,17 @@ from analysis.errors import EngineError, InputError, RunError
 from analysis.pipeline import steps
 
 DESCRIPTION = ("Granular containers (Daraio et al., PRL 96, 058002, 2006): simulate a scene in "
-               "LAMMPS or the reference integrator, and the pipeline's steps. Exit status: 0 "
-               "done, 1 an engine failed, 2 a mistake in the input (one line: file, key, fix), "
-               "3 a run went wrong physically, 130 interrupted.")
+               "LAMMPS and the reference integrator, compare them and plot it; the pipeline's "
+               "steps are under 'step'. Exit status: 0 done, 1 an engine failed, 2 a mistake "
+               "in the input (one line: file, key, fix), 3 a run went wrong physically, 130 "
+               "interrupted.")
+STEP_HELP = "the pipeline's steps, one per Snakemake rule, and single steps to run by hand"
 KEEP_DUMPS = ("LAMMPS: keep its dump files in run/ (by default they are deleted once read "
               "into trajectory.npz, which holds every number they do)")
 RECORD_MODULES = "ANALYSIS_RECORD_MODULES"  # folder: each command writes the modules it imported
 
 
-def _run(args) -> dict:
+def _run_options(args) -> dict:
     return {"timestep": args.timestep, "duration": args.duration}
 
 
@@ -47,7 +53,20 @@ def _simulate(args):
     print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
                                     integrator=args.integrator, tolerance=args.tolerance,
                                     signals_only=args.signals_only, keep_dumps=args.keep_dumps,
-                                    **_run(args))))
+                                    **_run_options(args))))
+
+
+def _run_both(args):
+    from analysis.measure.compare import describe_both
+    summary = steps.run(args.scene, args.out, args.timestep, args.duration, args.max_hours,
+                        args.tolerance)
+    print("\n".join([*describe_both(summary), f"wrote {args.out}: {paths.SUMMARY}, "
+                      f"{paths.COMPARISON}, reference/, lammps/, {paths.FIGURES}/"]))
+
+
+def _plot(args):
+    for path in steps.plot(args.folder, args.scene):
+        print(path)
 
 
 def _reference_run(args):
@@ -60,11 +79,11 @@ def _lammps_run(args):
 
 def _integrate(args):
     steps.integrate(args.scene, args.out, perturb=args.perturb, integrator=args.integrator,
-                    **_run(args))
+                    **_run_options(args))
 
 
 def _render(args):
-    steps.render(args.scene, args.out, **_run(args))
+    steps.render(args.scene, args.out, **_run_options(args))
 
 
 def _run_lammps(args):
@@ -72,11 +91,11 @@ def _run_lammps(args):
 
 
 def _parse(args):
-    steps.parse(args.scene, args.workdir, args.out, **_run(args))
+    steps.parse(args.scene, args.workdir, args.out, **_run_options(args))
 
 
 def _signals(args):
-    print(json.dumps(steps.signals(args.scene, args.trajectory, args.out, **_run(args))))
+    print(json.dumps(steps.signals(args.scene, args.trajectory, args.out, **_run_options(args))))
 
 
 def _compare(args):
@@ -163,6 +182,8 @@ def _calibrate_dissipation(args):
 class _Parser(argparse.ArgumentParser):
     """argparse with the project's one-line errors (argparse prints usage and a second line)."""
 
+    steps: tuple[str, ...] = ()  # the top level's: the names of the steps (under STEP)
+
     def error(self, message):
         self.exit(2, f"error: {self.prog}: {message}; fix: see {self.prog} --help\n")
 
@@ -201,6 +222,7 @@ class _Version(argparse.Action):
 
 
 PROG = "granular-containers"  # the installed command (pyproject.toml's [project.scripts])
+STEP = "step"  # the sub-command holding the pipeline's steps
 EPILOG = (f"Inputs (materials, schemas, scenes, studies) are read from {paths.INPUTS}; set "
           f"{paths.INPUTS_VARIABLE}=DIR to read them from DIR instead (a folder laid out "
           "the same way). Scene files given by path are read from that path.")
@@ -214,9 +236,10 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser,
                            title="commands", metavar="COMMAND")
 
-    def command(name, func, help, scene=True, run_options=False, auto=False):
-        c = sub.add_parser(name, help=help, description=help[0].upper() + help[1:] + ".",
-                           formatter_class=_Help)
+    def command(name, func, help, scene=True, run_options=False, auto=False, where=None):
+        """A sub-command: a step (under step) unless where is the top level's."""
+        c = (where or steps_sub).add_parser(name, help=help, formatter_class=_Help,
+                                            description=help[0].upper() + help[1:] + ".")
         if scene:
             c.add_argument("scene", metavar="SCENE.yaml", help=SCENE_HELP)
         if run_options and auto:
@@ -242,23 +265,67 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     def scene_names(c, help="scene names (file stems)"):
         c.add_argument("--scenes", nargs="+", required=True, metavar="NAME", help=help)
 
+    def tolerance(c):
+        c.add_argument("--tolerance", type=float, metavar="REL",
+                       help="with --timestep auto: the wall peak's relative error to meet "
+                            f"(default: {runner.TOLERANCE:g})")
+
+    def max_hours(c, help="refuse a run estimated to take longer, in hours"):
+        c.add_argument("--max-hours", type=float, default=runner.MAX_HOURS, metavar="H",
+                       help=help)
+
+    # the commands a user runs, in the order of their help
+    both = command("run", _run_both, "run one scene in both engines (reference and LAMMPS), "
+                   "compare them, draw its figures, write one summary", run_options=True,
+                   auto=True, where=sub)
+    both.add_argument("--out", required=True, metavar="DIR",
+                      help="output folder: summary.json, comparison.json, reference/ and "
+                           "lammps/ (each as simulate writes it), figures/ (replaced only once "
+                           "all of it is written)")
+    tolerance(both)
+    max_hours(both, "refuse the runs if either engine's is estimated to take longer, in hours")
     sim = command("simulate", _simulate, "run one scene in one engine, write signals and summary",
-                  run_options=True, auto=True)
+                  run_options=True, auto=True, where=sub)
     sim.add_argument("--engine", choices=ENGINES, default="reference",
                      help="reference: the numba integrator; lammps: LAMMPS' lmp")
     integrator(sim, "; LAMMPS: verlet only")
     sim.add_argument("--out", required=True, metavar="DIR",
                      help="output folder: signals.csv, summary.json, trajectory.npz (replaced "
                           "only once the run is complete)")
-    sim.add_argument("--tolerance", type=float, metavar="REL",
-                     help="with --timestep auto: the wall peak's relative error to meet "
-                          f"(default: {runner.TOLERANCE:g})")
+    tolerance(sim)
     sim.add_argument("--signals-only", action="store_true",
                      help="reference: keep the signals and summary, not the trajectory (memory "
                           "follows the output, not the chain's length)")
     sim.add_argument("--keep-dumps", action="store_true", help=KEEP_DUMPS)
-    sim.add_argument("--max-hours", type=float, default=runner.MAX_HOURS, metavar="H",
-                     help="refuse a run estimated to take longer, in hours")
+    max_hours(sim)
+    plot = command("plot", _plot, "draw the force stack and space-time map of a folder "
+                   "simulate or run wrote, into its figures/", scene=False, where=sub)
+    plot.add_argument("folder", metavar="DIR",
+                      help="a folder written by simulate --out (one engine) or run --out (both)")
+    plot.add_argument("--scene", metavar="FILE",
+                      help="the scene file (default: the one the folder's summary.json names "
+                           "in its provenance)")
+    cal = command("calibrate", _calibrate, "find the drop height giving a target wall peak",
+                  where=sub)
+    cal.add_argument("--target-wall-peak", type=float, required=True, metavar="N",
+                     help="the wall force peak to reach, in N (the uniform steel chain's: 20)")
+    cald = command("calibrate-dissipation", _calibrate_dissipation,
+                   "find the damping coefficient giving a target wall-force reduction by the "
+                   "single container (damped scenes), and the restitution it implies",
+                   scene=False, where=sub)
+    cald.add_argument("--target-ratio", type=float, metavar="X",
+                      help="uniform steel chain's wall peak over the single container's "
+                           "(default: the paper's experimental ~5x)")
+    cald.add_argument("--scenes-dir", default=str(paths.SCENES), metavar="DIR",
+                      help="folder of the damped scenes uniform_steel_solitary_damped.yaml and "
+                           "single_container_solitary_damped.yaml")
+
+    step = sub.add_parser(STEP, help=STEP_HELP, formatter_class=_Help,
+                          description=f"{STEP_HELP[0].upper()}{STEP_HELP[1:]}. Each also answers "
+                                      f"to its own name: {prog} NAME ... (as the rule files "
+                                      "call them).")
+    steps_sub = step.add_subparsers(dest="step", required=True, parser_class=_Parser,
+                                    title="steps", metavar="NAME")
 
     ref = command("reference-run", _reference_run, "the pipeline's reference run: trajectory, "
                   "signals and summary in one folder")
@@ -415,19 +482,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     accs.add_argument("--out-dir", required=True, metavar="DIR",
                       help="folder for the table, error model and figures")
 
-    cal = command("calibrate", _calibrate, "find the drop height giving a target wall peak")
-    cal.add_argument("--target-wall-peak", type=float, required=True, metavar="N",
-                     help="the wall force peak to reach, in N (the uniform steel chain's: 20)")
-    cald = command("calibrate-dissipation", _calibrate_dissipation,
-                   "find the damping coefficient giving a target wall-force reduction by the "
-                   "single container (damped scenes), and the restitution it implies",
-                   scene=False)
-    cald.add_argument("--target-ratio", type=float, metavar="X",
-                      help="uniform steel chain's wall peak over the single container's "
-                           "(default: the paper's experimental ~5x)")
-    cald.add_argument("--scenes-dir", default=str(paths.SCENES), metavar="DIR",
-                      help="folder of the damped scenes uniform_steel_solitary_damped.yaml and "
-                           "single_container_solitary_damped.yaml")
+    p.steps = tuple(steps_sub.choices)
     return p
 
 
@@ -449,7 +504,11 @@ def _terminate(signum, frame):
 def main(argv=None, prog: str = PROG) -> int:
     """Exit status: 0 done, 1 an engine failed, 2 a user mistake, 3 a run went wrong
     physically (its result is not trustworthy), 130 interrupted."""
-    args = parser(prog).parse_args(argv)
+    top = parser(prog)
+    argv = list(sys.argv[1:] if argv is None else map(str, argv))
+    if argv and argv[0] in top.steps:  # a step by its own name, as the rule files call it
+        argv.insert(0, STEP)
+    args = top.parse_args(argv)
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         paths.check_inputs()
@@ -469,4 +528,4 @@ def main(argv=None, prog: str = PROG) -> int:
         return 130
     finally:
         signal.signal(signal.SIGTERM, previous)
-        _record_modules(args.command)
+        _record_modules(getattr(args, "step", None) or args.command)

@@ -11,6 +11,8 @@ Outputs go under a results root (``results/`` in the pipeline), laid out as
     <root>/<scene>/lammps/run/in.lammps, chain.data, log.lammps, atoms.dump, contacts.dump
     <root>/<scene>/comparison.json
     <root>/<scene>/figures/<name>.png|.pdf
+    DIR/reference/, DIR/lammps/ (each as simulate writes it), comparison.json, figures/,
+        summary.json                               (the run command's folder)
     <root>/figures/<name>.png|.pdf                 (figures across scenes)
     <root>/report.md, <root>/report.rst (the HTML report's landing page), <root>/claims.json
     <root>/logs/<scene>/<step>.log
@@ -101,6 +103,24 @@ def summary_in(folder) -> Path:
     return Path(folder) / SUMMARY
 
 
+# A folder of the run command (or a pipeline scene's folder): one run folder per engine,
+# named by the engine, beside comparison.json and figures/; `simulate` and `plot` write
+# figures/ inside a single run folder too.
+COMPARISON, FIGURES = "comparison.json", "figures"
+
+
+def engine_in(folder, engine: str) -> Path:
+    return Path(folder) / engine
+
+
+def comparison_in(folder) -> Path:
+    return Path(folder) / COMPARISON
+
+
+def figures_in(folder) -> Path:
+    return Path(folder) / FIGURES
+
+
 def trajectory(root, scene: str, run: str) -> Path:
     return trajectory_in(run_dir(root, scene, run))
 
@@ -123,11 +143,11 @@ def lammps_file(root, scene: str, name: str) -> Path:
 
 
 def comparison(root, scene: str) -> Path:
-    return Path(root) / scene / "comparison.json"
+    return comparison_in(Path(root) / scene)
 
 
 def scene_figure(root, scene: str, name: str, ext: str) -> Path:
-    return Path(root) / scene / "figures" / f"{name}.{ext}"
+    return figures_in(Path(root) / scene) / f"{name}.{ext}"
 
 
 def summary_figure(root, name: str, ext: str) -> Path:

@@ -7,6 +7,7 @@ the pipeline's steps and the studies run a scene through.
     reference_signals : a reference run reduced to its signals as it goes
     predictability_horizon, warnings_of, auto_scene (--timestep auto)
     simulate       : all of it: load, guard, build, run, horizon, warnings, summary
+    prepare_both, run_both, both_summary : a scene in both engines (the run command)
 
 Each function imports what it uses inside its body: a caller pays only for what it runs,
 and analysis.pipeline.dependencies follows those imports function by function.
@@ -188,17 +189,23 @@ def warnings_of(model, overlap: tuple[float, str], horizon: float | None, peak_t
     return found
 
 
-def predictability_horizon(model, reference_table, integrator: str = "verlet") -> float:
-    """The horizon (s) of the model from its reference run's signals and a twin with the
-    striker's speed scaled by 1 + PERTURBATION (analysis.measure.compare), integrated the
-    same way (else the two would differ by their integrators' errors, not by chaos)."""
+def twin_signals(model, integrator: str = "verlet"):
+    """The signals of the model's twin: its reference run with the striker's speed scaled by
+    1 + PERTURBATION (analysis.measure.compare), integrated as given."""
     from analysis.measure import compare
     from analysis.model import chain
     from analysis.setup import scenes
     twin_model = chain.build(scenes.with_striker_speed_scaled(model.scene,
                                                               1.0 + compare.PERTURBATION))
-    twin = reference_signals(twin_model, check=False, integrator=integrator)[1]
-    return compare.predictability_horizon(reference_table, twin)
+    return reference_signals(twin_model, check=False, integrator=integrator)[1]
+
+
+def predictability_horizon(model, reference_table, integrator: str = "verlet") -> float:
+    """The horizon (s) of the model from its reference run's signals and its twin's
+    (twin_signals), integrated the same way (else the two would differ by their
+    integrators' errors, not by chaos)."""
+    from analysis.measure import compare
+    return compare.predictability_horizon(reference_table, twin_signals(model, integrator))
 
 
 
@@ -272,23 +279,37 @@ def run(model, engine: str = "reference", workdir=None, chosen: dict | None = No
     None). signals_only (reference, fixed-step integrators): the run is reduced to its
     signals as it goes, so memory follows the output, not the chain's length times the
     samples."""
+    made = _engine_run(model, engine, workdir, integrator, signals_only, keep_dumps)
+    # LAMMPS' horizon is the reference's: the twin must differ from its run by the
+    # perturbation alone, so both are reference runs, with LAMMPS' integrator
+    reference_table = made[1] if engine == "reference" else reference_signals(model)[1]
+    horizon = predictability_horizon(model, reference_table,
+                                     integrator if engine == "reference" else "verlet")
+    return _checked_run(model, *made, horizon, chosen or {}, signals_only)
+
+
+def _engine_run(model, engine: str, workdir=None, integrator: str = "verlet",
+                signals_only: bool = False, keep_dumps: bool = False):
+    """One engine's trajectory (with signals_only, its last chunk's: the signals were
+    reduced as it went), signals table and largest overlap."""
     import tempfile
 
     from analysis.measure import health, observables
-    chosen = chosen or {}
     if signals_only:
-        traj, table, overlap = reference_signals(model, integrator=integrator)
-    elif engine == "lammps" and workdir is None:
+        return reference_signals(model, integrator=integrator)
+    if engine == "lammps" and workdir is None:
         with tempfile.TemporaryDirectory(prefix="lammps-") as tmp:
             traj = run_engine(model, engine, Path(tmp) / "run", integrator=integrator)
     else:
         traj = run_engine(model, engine, workdir, integrator=integrator, keep_dumps=keep_dumps)
-    if not signals_only:
-        table = observables.signals(model, traj)
-        overlap = health.largest_overlap(model, traj)
-    reference_table = table if engine == "reference" else reference_signals(model)[1]
-    horizon = predictability_horizon(model, reference_table,
-                                     integrator if engine == "reference" else "verlet")
+    return traj, observables.signals(model, traj), health.largest_overlap(model, traj)
+
+
+def _checked_run(model, traj, table, overlap, horizon: float, chosen: dict,
+                 signals_only: bool = False):
+    """The Run of a finished engine run: its summary with the horizon, the timestep's choice
+    and the warnings."""
+    from analysis.measure import health, observables
     found = warnings_of(model, overlap, horizon, observables.step_wall_peak(traj)[1],
                         verified=bool(chosen) and chosen["verified"])
     if chosen and not chosen["verified"] and math.isinf(chosen["estimated_wall_peak_rel_error"]):
@@ -307,6 +328,48 @@ def run(model, engine: str = "reference", workdir=None, chosen: dict | None = No
                "trajectory_kept": not signals_only, "warnings": found}
     from analysis.measure.runs import Run
     return Run(model, None if signals_only else traj, table, summary)
+
+
+def prepare_both(scene, timestep=None, duration=None, max_hours: float = MAX_HOURS,
+                 tolerance: float | None = None):
+    """The checked model of a scene for a run in both engines (velocity Verlet, LAMMPS'
+    integrator), and what the summary records of the timestep's choice: prepare's guards for
+    the reference, then LAMMPS' own cost and memory guards at the timestep chosen, so either
+    refusal comes before anything runs."""
+    model, chosen = prepare(scene, "reference", timestep, duration, max_hours,
+                            tolerance=tolerance)
+    prepare(model.scene, "lammps", max_hours=max_hours)  # the timestep passed the guard above
+    return model, chosen
+
+
+def run_both(model, workdir=None, chosen: dict | None = None, keep_dumps: bool = False):
+    """A prepared model's runs in the reference and in LAMMPS (its files in workdir), each as
+    run makes it, and the twin's signals (the comparison's perturbed run). One reference run
+    and one twin serve both: run would make them again for LAMMPS' horizon."""
+    from analysis.measure import compare
+    reference = _engine_run(model, "reference")
+    twin = twin_signals(model)
+    horizon = compare.predictability_horizon(reference[1], twin)
+    lammps = _engine_run(model, "lammps", workdir, keep_dumps=keep_dumps)
+    return (_checked_run(model, *reference, horizon, chosen or {}),
+            _checked_run(model, *lammps, horizon, chosen or {}), twin)
+
+
+def both_summary(reference, lammps, comparison: dict, chosen: dict | None = None) -> dict:
+    """The record of a scene's runs in both engines (run_both) and their comparison
+    (analysis.measure.compare.compare): each wall peak over every step, their agreement, the
+    timestep's estimated error, each run's warnings and wall-clock time."""
+    from analysis.measure import auto_timestep, compare
+    runs = {"reference": reference, "lammps": lammps}
+    return {"scene": reference.model.scene.name,
+            "timestep_s": reference.summary["timestep_s"], "steps": reference.summary["steps"],
+            "duration_s": reference.model.scene.run.duration,
+            "wall_peak_N": {e: r.summary["wall_peak_N"] for e, r in runs.items()},
+            "wall_peak_time_s": {e: r.summary["wall_peak_time_s"] for e, r in runs.items()},
+            "agreement": compare.agreement(comparison),
+            "timestep": auto_timestep.timestep_error(reference.model, chosen),
+            "warnings": {e: r.warnings for e, r in runs.items()},
+            "wall_clock_s": {e: r.summary["wall_clock_s"] for e, r in runs.items()}}
 
 
 def simulate(scene, engine: str = "reference", workdir=None, timestep=None, duration=None,

@@ -112,3 +112,21 @@ def verified_timestep(model: ChainModel, tolerance: float, integrator: str = "ve
     predicted = predicted_error(fits[integrator], dt, model.shortest_time_scale())
     return {"timestep_s": dt, "predicted_wall_peak_rel_error": float(predicted),
             "estimated_wall_peak_rel_error": float(error), "verified": bool(error <= tolerance)}
+
+
+def timestep_error(model: ChainModel, chosen: dict | None = None, integrator: str = "verlet",
+                   fits: dict | None = None) -> dict:
+    """What is known of the wall peak's error owed to the model's timestep: with --timestep
+    auto, its record (chosen: the error model's prediction, the checking runs' estimate,
+    verified); else the error model's prediction at this timestep (None without a wall, or
+    without a fit for the integrator). The model was fitted on predictable scenes: a chaotic
+    one amplifies the error past its predictability horizon."""
+    timestep = model.scene.run.timestep
+    if chosen:
+        return {"timestep_s": timestep, "auto": True, **chosen}
+    fits = error_model() if fits is None else fits
+    predicted = None
+    if model.wall is not None and integrator in fits:
+        predicted = float(predicted_error(fits[integrator], timestep,
+                                          model.shortest_time_scale()))
+    return {"timestep_s": timestep, "auto": False, "predicted_wall_peak_rel_error": predicted}

@@ -85,3 +85,44 @@ def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFra
                          "reference": reference_summary["wall_clock_s"]},
         "steps": reference_summary["steps"], "timestep_s": reference_summary["timestep_s"],
     }
+
+
+def agreement(comparison: dict) -> dict:
+    """The comparison's verdict on the wall peak, and what it covers: the whole run, or for
+    a chaotic scene the run up to its predictability horizon (after it each code gives one
+    sample of a chaotic evolution, and only an ensemble of runs can be compared)."""
+    horizon = comparison["predictability_horizon_s"]
+    return {"wall_peak_agrees": comparison["wall_peak_agrees"],
+            "over": (f"to the predictability horizon ({horizon * 1e3:.4g} ms)"
+                     if comparison["chaotic"] else "the whole run"),
+            "chaotic": comparison["chaotic"], "predictability_horizon_s": horizon,
+            # the verdict's own number: the sampled wall peaks up to the horizon
+            "wall_peak_relative_difference":
+                comparison["wall_peak_within_horizon_relative_difference"],
+            "tolerance": PEAK_TOLERANCE}
+
+
+def describe_both(summary: dict) -> list[str]:
+    """A few lines for a person of a scene's record in both engines (runner.both_summary)."""
+    agreed, peaks, times = summary["agreement"], summary["wall_peak_N"], summary["wall_peak_time_s"]
+    timestep = summary["timestep"]
+    if "estimated_wall_peak_rel_error" in timestep:
+        estimate = (f"~{timestep['estimated_wall_peak_rel_error']:.2g}, estimated by runs at "
+                    f"half of it (--timestep auto: {'' if timestep['verified'] else 'NOT '}"
+                    f"within the tolerance {timestep['tolerance']:g})")
+    elif timestep["predicted_wall_peak_rel_error"] is None:
+        estimate = "not predicted (no wall peak)"
+    else:
+        estimate = (f"~{timestep['predicted_wall_peak_rel_error']:.2g}, predicted by the "
+                    "accuracy study's error model")
+    verdict = "agree" if agreed["wall_peak_agrees"] else "DISAGREE"
+    warnings = sorted({w for found in summary["warnings"].values() for w in found})
+    return [f"{summary['scene']}: the engines {verdict} on the wall peak (relative difference "
+            f"{agreed['wall_peak_relative_difference']:.2g}, tolerance {agreed['tolerance']:g}; "
+            f"{agreed['over']})",
+            "wall peak over every step: " + ", ".join(
+                f"{name} {peaks[e]:.6g} N at {times[e] * 1e3:.4g} ms"
+                for e, name in (("reference", "reference"), ("lammps", "LAMMPS"))),
+            f"timestep {summary['timestep_s']:g} s ({summary['steps']} steps): the wall peak's "
+            f"error from it {estimate}",
+            *([f"warning: {w}" for w in warnings] or ["warnings: none"])]

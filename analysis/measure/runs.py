@@ -1,8 +1,9 @@
 """What the paper's side measures: one engine's ``Run`` of a scene, and any ``RunSource``.
 
-A run source answers ``model(scene)``, ``trajectory(scene, engine)`` and
-``signals(scene, engine)``: a results folder (analysis.measure.results.Results) or runs
-held in memory (``MemoryRuns``), so claims and figures work on either.
+A run source answers ``model(scene)``, ``engines(scene)`` (the engines it has runs of),
+``trajectory(scene, engine)`` and ``signals(scene, engine)``: a results folder
+(analysis.measure.results.Results), a user's run folder (analysis.measure.results.RunFolders)
+or runs held in memory (``MemoryRuns``), so claims and figures work on any.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
+from analysis.engines import ENGINES
 from analysis.engines.trajectory import Trajectory
 from analysis.measure import observables
 from analysis.model.chain import ChainModel
@@ -22,6 +24,7 @@ if TYPE_CHECKING:
 
 class RunSource(Protocol):
     def model(self, scene: str) -> ChainModel: ...
+    def engines(self, scene: str) -> list[str]: ...
     def trajectory(self, scene: str, engine: str) -> Trajectory: ...
     def signals(self, scene: str, engine: str) -> pd.DataFrame: ...
 
@@ -70,6 +73,9 @@ class MemoryRuns:
 
     def model(self, scene: str) -> ChainModel:
         return self.models[scene]
+
+    def engines(self, scene: str) -> list[str]:
+        return [e for e in ENGINES if (scene, e) in self.tables]
 
     def trajectory(self, scene: str, engine: str) -> Trajectory:
         return self.trajectories[scene, engine]

@@ -2,6 +2,8 @@
 call, one function per command.
 
     simulate       : one scene in one engine, with guards, horizon and warnings, into a folder
+    run            : one scene in both engines, compared and plotted, into a folder
+    plot           : the figures of a folder simulate or run wrote
     reference_run  : the pipeline's reference run and its perturbed twin (signals only)
     lammps_run     : render, run lmp, parse the dumps (then deleted), into a run folder; then
                      (given the results root) scene_outputs
@@ -90,17 +92,70 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
     beside out that replaces it only when complete (files.staged_dir); a refused run leaves
     nothing. Each warning is also printed to stderr."""
     from analysis.files import staged_dir
-    model, chosen = runner.prepare(scene_path, engine, timestep, duration, max_hours,
-                                   integrator, tolerance, signals_only)
+    # the provenance names the scene by its absolute path: plot finds it from any folder
+    model, chosen = runner.prepare(Path(scene_path).absolute(), engine, timestep, duration,
+                                   max_hours, integrator, tolerance, signals_only)
     with staged_dir(output_folder(out)) as tmp:
         run = runner.run(model, engine, tmp / "run", chosen, integrator, signals_only,
                          keep_dumps)
-        if run.trajectory is not None:
-            save_trajectory(run.trajectory, paths.trajectory_in(tmp))
-        summary = write_summary(model, run.summary, tmp, run.signals)
+        summary = write_simulated(run, tmp)
     for line in run.warnings:
         print(f"warning: {model.scene.path}: {line}", file=sys.stderr)
     return summary
+
+
+def write_simulated(run, folder) -> dict:
+    """A checked run's folder, as simulate writes it: trajectory.npz (if the run kept it),
+    signals.csv and summary.json (LAMMPS' files are already in folder/run/); return the
+    summary."""
+    if run.trajectory is not None:
+        save_trajectory(run.trajectory, paths.trajectory_in(folder))
+    return write_summary(run.model, run.summary, folder, run.signals)
+
+
+def run(scene_path, out, timestep=None, duration=None, max_hours: float = MAX_HOURS,
+        tolerance: float | None = None) -> dict:
+    """One scene in both engines (analysis.runner.prepare_both, run_both: simulate's guards,
+    both refused before either runs) into the folder out: reference/ and lammps/ as simulate
+    writes a run folder, comparison.json (analysis.measure.compare, as compare writes it),
+    figures/ (plot) and summary.json (runner.both_summary). All of it is
+    written into a folder beside out that replaces it only when complete."""
+    from analysis import provenance
+    from analysis.files import staged_dir
+    from analysis.measure import compare as engines
+    model, chosen = runner.prepare_both(Path(scene_path).absolute(), timestep, duration,
+                                        max_hours, tolerance)  # absolute: as simulate's
+    with staged_dir(output_folder(out)) as tmp:
+        reference, lammps, twin = runner.run_both(
+            model, paths.engine_in(tmp, "lammps") / "run", chosen)
+        for engine, made in (("reference", reference), ("lammps", lammps)):
+            write_simulated(made, paths.engine_in(tmp, engine))
+        comparison = engines.compare(lammps.signals, reference.signals, twin, lammps.summary,
+                                     reference.summary)
+        comparison["provenance"] = provenance.record(model.scene.path, paths.MATERIALS)
+        write_json(paths.comparison_in(tmp), comparison)
+        plot(tmp, model.scene.path)
+        summary = write_summary(model, runner.both_summary(reference, lammps, comparison,
+                                                           chosen), tmp)
+    return summary
+
+
+def plot(folder, scene_path=None) -> list[Path]:
+    """The force stack and space-time map of a folder simulate or run wrote (one engine or
+    both: analysis.measure.results.RunFolders) into folder/figures/, staged: replaced only
+    once both are drawn. No space-time map where no run kept its trajectory (said on
+    stderr)."""
+    from analysis.files import staged_dir
+    from analysis.measure.results import RunFolders
+    from analysis.plots import scene as figures
+    source = RunFolders(folder, scene_path)
+    engine = source.space_time_engine()
+    with staged_dir(paths.figures_in(folder)) as tmp:
+        drawn = figures.scene_figures(source, source.scene, tmp, source.horizon(), engine)
+    if engine is None:
+        print(f"note: {folder}: no space-time map: no run kept its {paths.TRAJECTORY} "
+              "(simulate --signals-only)", file=sys.stderr)
+    return [paths.figures_in(folder) / p.name for p in drawn]
 
 
 def _saved(model, traj, folder: Path):
@@ -237,13 +292,11 @@ def scene_figures(scene_path, results, out_dir, comparison=None) -> None:
     from analysis.measure.results import Results
     from analysis.plots import scene as figures
     runs = Results(results, scenes_dir=Path(scene_path).parent)
-    name = Path(scene_path).stem
     horizon = None
     if comparison:
         record = json.loads(Path(comparison).read_text())
         horizon = record["predictability_horizon_s"] if record["chaotic"] else None
-    figures.force_stack(runs, name, Path(out_dir) / "forces", horizon)
-    figures.space_time(runs, name, Path(out_dir) / "space_time")
+    figures.scene_figures(runs, Path(scene_path).stem, out_dir, horizon)
 
 
 def summary_figures(name, results, out_dir, scenes_dir=paths.SCENES, scene_names=None) -> None:

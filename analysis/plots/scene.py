@@ -1,6 +1,6 @@
 """One scene's figures: the force-time stack of its sensors and wall (the paper's figures 1
-and 2), and the space-time map of its contact forces, both codes in the project's style
-(analysis.plots.style)."""
+and 2), and the space-time map of its contact forces, of the engines a run source has (both,
+or one) in the project's style (analysis.plots.style)."""
 
 import math
 from pathlib import Path
@@ -12,7 +12,6 @@ from analysis.measure import metrics
 from analysis.measure.runs import RunSource
 from analysis.plots.style import (
     ENGINE_NAME,
-    ENGINE_STYLE,
     SCENE_FORMATS,
     TIME_LABEL,
     US,
@@ -28,6 +27,17 @@ from analysis.plots.style import (
 
 QUIET = 0.02       # a stack is quiet once every curve stays within 2 % of its largest force
 ZOOM_BELOW = 0.6   # a stack gets a zoomed panel when its signal ends before 60 % of the run
+FORCES, SPACE_TIME = "forces", "space_time"  # the figures' file stems
+
+
+def scene_figures(results: RunSource, scene: str, out_dir: Path, horizon: float | None = None,
+                  space_time_engine: str | None = "lammps") -> list[Path]:
+    """The force stack (horizon: a chaotic scene's predictability horizon, s, marked) and the
+    space-time map of one engine (none if None) in out_dir, FORCES.png and SPACE_TIME.png."""
+    drawn = force_stack(results, scene, Path(out_dir) / FORCES, horizon)
+    if space_time_engine is not None:
+        drawn += space_time(results, scene, Path(out_dir) / SPACE_TIME, space_time_engine)
+    return drawn
 
 
 def stack_columns(model) -> list[tuple[str, str]]:
@@ -93,16 +103,18 @@ def label_curves(ax, labels: list[str], spacing: float, ylabel: str) -> None:
 
 
 def force_stack(results: RunSource, scene: str, base: Path, horizon: float | None = None):
-    """Dynamic force at every sensor (top to bottom) and at the wall, stacked, both codes;
-    a chaotic scene's predictability horizon (s) is marked, and the part before it (or before
-    the signals fall quiet) gets a zoomed panel."""
+    """Dynamic force at every sensor (top to bottom) and at the wall, stacked, of every
+    engine the source has; a chaotic scene's predictability horizon (s) is marked, and the
+    part before it (or before the signals fall quiet) gets a zoomed panel."""
     model = results.model(scene)
     columns = stack_columns(model)
-    tables = {e: results.signals(scene, e) for e in ENGINE_STYLE}
-    time_s = tables["reference"]["time_s"].to_numpy()
+    engines = results.engines(scene)
+    tables = {e: results.signals(scene, e) for e in engines}
+    lead = engines[0]  # the reference where it is there: spacing and zoom follow its curves
+    time_s = tables[lead]["time_s"].to_numpy()
     curves = {e: [metrics.dynamic(t[c].to_numpy()) for c, _ in columns] for e, t in tables.items()}
-    bar, spacing = stack_spacing(curves["reference"])
-    zoom = zoom_end(time_s, curves["reference"], horizon)
+    bar, spacing = stack_spacing(curves[lead])
+    zoom = zoom_end(time_s, curves[lead], horizon)
     ends = [float(time_s[-1])] + ([zoom] if zoom else [])
     fig, axes = plt.subplots(1, len(ends), sharey=True, squeeze=False,
                              figsize=(4.2 + 3.6 * len(ends), 1.2 + 0.9 * len(columns)),
@@ -113,7 +125,8 @@ def force_stack(results: RunSource, scene: str, base: Path, horizon: float | Non
     label_curves(axes[0, 0], [label for _, label in columns], spacing,
                  f"force above static (N), baselines {spacing:g} N apart")
     mark_zoom(axes[0], horizon, zoom)
-    heading(fig, f"{scene_label(scene)}: sensor and wall forces ({striker_text(model)})")
+    heading(fig, f"{scene_label(scene)}: sensor and wall forces ({striker_text(model)})",
+            engines)
     return save(fig, base, SCENE_FORMATS)
 
 

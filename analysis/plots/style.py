@@ -4,7 +4,8 @@ Stacks read as the paper's figures 1 and 2: each curve is a force above its stat
 shifted by a round force per curve, with a scale bar in place of y ticks. Where both codes
 are drawn, LAMMPS is a wide pale band and the reference a thin black line over it: where the
 codes agree the line runs inside its band, where they part (a chaotic scene after its
-predictability horizon) the band shows without its line.
+predictability horizon) the band shows without its line. One code alone (a user's run in
+one engine) is a plain line in its colour.
 """
 
 import math
@@ -30,6 +31,9 @@ plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "figure.dpi": 150,
 ENGINE_NAME = {"lammps": "LAMMPS", "reference": "reference"}
 ENGINE_STYLE = {"lammps": {"color": "C0", "lw": 2.6, "alpha": 0.5, "label": "LAMMPS (wide)"},
                 "reference": {"color": "k", "lw": 0.6, "label": "reference (thin line)"}}
+# One engine alone: a plain line (a pale band with no line over it reads as a blur)
+SOLO_STYLE = {"lammps": {"color": "C0", "lw": 0.8, "label": "LAMMPS"},
+              "reference": {"color": "k", "lw": 0.8, "label": "reference"}}
 ROUND = (1.0, 2.0, 2.5, 5.0)  # the mantissas of a round force (offsets, scale bars)
 SCENE_FORMATS = ("png",)  # a scene's own figures: PNG only (a PDF of 10^5 points costs 0.4 s)
 
@@ -68,20 +72,29 @@ def striker_text(model) -> str:
     return f"{model.scene.striker.mass * 1e3:g} g striker"
 
 
+def engine_styles(engines) -> dict[str, dict]:
+    """The style of each engine drawn, in drawing order: ENGINE_STYLE where both are drawn,
+    else the one engine's SOLO_STYLE."""
+    if set(engines) >= set(ENGINE_STYLE):
+        return ENGINE_STYLE
+    return {e: SOLO_STYLE[e] for e in engines}
+
+
 def plot_engines(ax, time_s: np.ndarray, series: dict[str, np.ndarray], offset: float = 0.0,
                  color: str | None = None, label: str | None = None) -> None:
-    """Both engines' series (engine -> values at time_s) on ax, time in µs, in ENGINE_STYLE;
-    color (LAMMPS' band) and label name a scene among several."""
-    for engine, style in ENGINE_STYLE.items():
+    """The engines' series (engine -> values at time_s: both, or one) on ax, time in µs, in
+    engine_styles; color (LAMMPS' line or band) and label (on the first drawn) name a scene
+    among several."""
+    for i, (engine, style) in enumerate(engine_styles(series).items()):
         ax.plot(time_s * US, series[engine] + offset,
                 **{**style, **({"color": color} if color and engine == "lammps" else {}),
-                   "label": label if engine == "lammps" else None})
+                   "label": label if i == 0 else None})
 
 
-def heading(fig, title: str) -> None:
+def heading(fig, title: str, engines=tuple(ENGINE_STYLE)) -> None:
     """The figure's title at the top left, and on a row of its own under it, at the right,
-    which style is which code."""
-    handles = [Line2D([], [], **style) for style in ENGINE_STYLE.values()]
+    which style is which code (of the engines drawn)."""
+    handles = [Line2D([], [], **style) for style in engine_styles(engines).values()]
     fig.add_artist(Legend(fig, handles, [h.get_label() for h in handles], fontsize=7, ncol=2,
                           frameon=False, loc="lower right", bbox_to_anchor=(0.98, 1.0)))
     fig.text(0.02, 1.0, title, ha="left", va="bottom", fontsize="large",
