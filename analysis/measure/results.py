@@ -149,9 +149,9 @@ def engine_folders(folder: Path) -> dict[str, Path]:
     found = {e: paths.engine_in(folder, e) for e in ENGINES
              if paths.summary_in(paths.engine_in(folder, e)).is_file()}
     if not found:
-        raise InputError(folder, paths.SUMMARY, f"not a run folder: no run's {paths.SUMMARY} "
-                         f"in it, nor in {' or '.join(f'{e}/' for e in ENGINES)} in it",
-                         FOLDER_FIX)
+        raise InputError(folder, paths.SUMMARY, f"not a run folder: it holds no run's "
+                         f"{paths.SUMMARY}, nor a {' or '.join(f'{e}/' for e in ENGINES)} "
+                         "folder with one", FOLDER_FIX)
     return found
 
 
