@@ -226,6 +226,7 @@ def test_the_catalogue_has_at_least_sixty_cases():
 # batch.simulate's checks guard its caller's own list of models, which no CLI command builds yet).
 INTERNAL_RAISES = {("analysis/__init__.py", "AttributeError"),
                    ("analysis/runner.py", "ValueError"),
+                   ("analysis/plots/captions.py", "ValueError"),
                    ("analysis/pipeline/dependencies.py", "KeyError"),
                    ("analysis/setup/schema.py", "DuplicateKey"),
                    ("analysis/measure/compare.py", "ValueError"),

@@ -1,5 +1,6 @@
 """Reading the Snakefile (and its rules/*.smk) imports no heavy library: a dry run costs
-Snakemake's own start-up, not matplotlib's, numba's, scipy's or pandas'."""
+Snakemake's own start-up, not matplotlib's, numba's, scipy's or pandas' (beyond what Snakemake
+and its plugins import for themselves)."""
 
 import os
 import re
@@ -11,25 +12,32 @@ from tests.helpers import BIN, REPO
 
 pytestmark = pytest.mark.pipeline
 
-HEAVY = ("matplotlib", "numba", "scipy", "pandas")
+HEAVY = {"matplotlib", "numba", "scipy", "pandas"}
+TRIVIAL = 'rule all:\n    output: "a"\n    shell: "touch a"\n'  # a Snakefile that imports nothing
 
 
 def imported_top_level(stderr: str) -> set[str]:
     """The top-level packages a `python -X importtime` run imported."""
-    return {m.group(1) for m in re.finditer(r"^import time:.*\|\s+([A-Za-z_][\w]*)$", stderr,
+    return {m.group(1) for m in re.finditer(r"^import time:.*\|\s+([A-Za-z_]\w*)$", stderr,
                                             re.MULTILINE)}
 
 
-def test_a_dry_run_imports_no_plotting_numerics_or_tables():
+def dry_run_imports(folder) -> set[str]:
     env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}",
            "PYTHONPATH": str(REPO)}
     result = subprocess.run([str(BIN / "python"), "-X", "importtime", "-m", "snakemake", "-n",
-                             "--cores", "1", "--quiet", "rules"], cwd=REPO, env=env,
+                             "--cores", "1", "--quiet", "rules"], cwd=folder, env=env,
                             capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr[-2000:]
-    found = imported_top_level(result.stderr)
-    assert "analysis" in found  # the check reads this run's imports
-    assert not found & set(HEAVY), sorted(found & set(HEAVY))
+    return imported_top_level(result.stderr)
+
+
+def test_a_dry_run_imports_no_plotting_numerics_or_tables(tmp_path):
+    (tmp_path / "Snakefile").write_text(TRIVIAL)
+    snakemake_own = dry_run_imports(tmp_path)  # what Snakemake and its plugins bring
+    found = dry_run_imports(REPO)
+    assert "analysis" in found and "analysis" not in snakemake_own  # the check reads the run
+    assert not (found - snakemake_own) & HEAVY, sorted((found - snakemake_own) & HEAVY)
 
 
 def test_the_import_reader_finds_a_heavy_import():
