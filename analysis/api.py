@@ -20,7 +20,8 @@ __all__ = ["MemoryRuns", "Results", "Run", "simulate"]
 
 def simulate(scene, engine: str = "reference", workdir=None, timestep=None, duration=None,
              tolerance: float | None = None, integrator: str = "verlet",
-             max_hours: float = runner.MAX_HOURS) -> Run:
+             max_hours: float = runner.MAX_HOURS,
+             max_output_gb: float = runner.MAX_OUTPUT_GB) -> Run:
     """Run a scene (a path, or a Scene of analysis.setup.scenes) in one engine, in memory,
     through the same guards, health checks and warnings as the command line's simulate
     (analysis.runner.simulate). timestep: a time in s, "auto" (the largest the accuracy
@@ -30,4 +31,4 @@ def simulate(scene, engine: str = "reference", workdir=None, timestep=None, dura
 
     LAMMPS writes its files into workdir (a temporary folder, removed after, if None)."""
     return runner.simulate(scene, engine, workdir, timestep, duration, max_hours, integrator,
-                           tolerance)
+                           tolerance, max_output_gb=max_output_gb)

@@ -47,7 +47,7 @@ def _simulate(args):
     print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
                                     integrator=args.integrator, tolerance=args.tolerance,
                                     signals_only=args.signals_only, keep_dumps=args.keep_dumps,
-                                    **_run(args))))
+                                    max_output_gb=args.max_output_gb, **_run(args))))
 
 
 def _reference_run(args):
@@ -259,6 +259,9 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     sim.add_argument("--keep-dumps", action="store_true", help=KEEP_DUMPS)
     sim.add_argument("--max-hours", type=float, default=runner.MAX_HOURS, metavar="H",
                      help="refuse a run estimated to take longer, in hours")
+    sim.add_argument("--max-output-gb", type=float, default=runner.MAX_OUTPUT_GB, metavar="GB",
+                     help="refuse a run estimated to write more, in GB (signals, trajectory and "
+                          "LAMMPS' dumps)")
 
     ref = command("reference-run", _reference_run, "the pipeline's reference run: trajectory, "
                   "signals and summary in one folder")

@@ -2,10 +2,10 @@
 the pipeline's steps and the studies run a scene through.
 
     load_scene     : a scene file, with the run's timestep or duration overridden
-    checked_model  : the model, once the cost, memory and timestep guards accept it
+    checked_model  : the model, once the output, cost, memory and timestep guards accept it
     run_engine     : a model's trajectory in the reference integrator or LAMMPS (health-checked)
     reference_signals : a reference run reduced to its signals as it goes
-    predictability_horizon, warnings_of, auto_scene (--timestep auto)
+    predictability_horizon, warnings_of (with arrival_warnings), auto_scene (--timestep auto)
     simulate       : all of it: load, guard, build, run, horizon, warnings, summary
 
 Each function imports what it uses inside its body: a caller pays only for what it runs,
@@ -28,20 +28,35 @@ def load_scene(scene_path, timestep: float | None = None, duration: float | None
 
 
 MAX_HOURS = 1.0  # a run estimated to take longer is refused unless --max-hours allows it
+# A run estimated to write more (GB, 1e9 bytes; analysis.engines.cost.output_bytes) is refused
+# unless --max-output-gb allows it: the paper's longest runs write under 50 MB (10 ms every
+# 1 us, LAMMPS' dumps included), while a slip of run.duration or run.output_interval (1.0 for
+# 1.0e-3 s) writes gigabytes before anyone looks.
+MAX_OUTPUT_GB = 1.0
 
 
 def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key="run.timestep",
-                  keep_trajectory: bool = True):
-    """The scene's model, once the timestep guard and the cost estimate accept it.
+                  keep_trajectory: bool = True, max_output_gb: float = MAX_OUTPUT_GB):
+    """The scene's model, once the output, cost and timestep guards accept it.
 
-    Refused (InputError, before anything is written): a run estimated to need more memory
-    than the machine has free or more than max_hours (analysis.engines.cost), or a timestep
-    beyond the accurate range of analysis.model.limits."""
+    Refused (InputError, before anything is written): a run estimated to write more than
+    max_output_gb, to need more memory than the machine has free or to take more than
+    max_hours (analysis.engines.cost), or a timestep beyond the accurate range of
+    analysis.model.limits."""
     import psutil
 
     from analysis.engines import cost
     from analysis.errors import InputError
     from analysis.model import chain, limits
+    written = cost.output_bytes(scene, engine, keep_trajectory) / 1e9
+    if written > max_output_gb:
+        raise InputError(scene.path, "run.output_interval",
+                         f"run.duration {scene.run.duration:g} s sampled every "
+                         f"run.output_interval {scene.run.output_interval:g} s "
+                         f"({cost.samples(scene):.3g} samples of {scene.bead_count + 1} bodies) "
+                         f"would write about {written:.3g} GB, over the limit of "
+                         f"{max_output_gb:g} GB", "lengthen run.output_interval or shorten "
+                         "run.duration, or allow it with --max-output-gb")
     need = cost.memory_bytes(scene, engine, keep_trajectory)
     free = psutil.virtual_memory().available
     if need > free:
@@ -55,15 +70,34 @@ def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key
                          f"the limit of {max_hours:g} h", "shorten run.duration, or allow it "
                          "with --max-hours")
     model = chain.build(scene)  # after the estimates: a huge chain is refused before it is built
-    dt, limit = scene.run.timestep, limits.accurate_timestep(model)
-    if dt > limit:
-        stable = limits.stable_timestep(model)
-        what = "unstable" if dt > stable else "outside the accurate range"
-        raise InputError(scene.path, timestep_key,
-                         f"timestep {dt:g} s is {what} for this scene (stable up to "
-                         f"{stable:.3g} s at its largest force, accurate up to {limit:.3g} s)",
-                         f"use --timestep {limit:.2g} or smaller")
+    limit = limits.accurate_timestep(model)
+    if scene.run.timestep > limit:
+        _refuse_timestep(model, limit, timestep_key)
     return model
+
+
+def _refuse_timestep(model, limit: float, key: str) -> None:
+    """Refuse (InputError) a timestep beyond the accurate limit (s). The advice never contradicts
+    the settings: the timestep it names is within the limit and divides run.output_interval
+    (scenes.short_timestep), and when the timestep would be accurate but for masses off their
+    materials' densities or a striker outside its plausible range (plausibility.mass_slips),
+    it names the masses, not the timestep, as the cause."""
+    from analysis.errors import InputError
+    from analysis.model import chain, limits
+    from analysis.setup import plausibility, scenes
+    scene = model.scene
+    dt, stable = scene.run.timestep, limits.stable_timestep(model)
+    what = "unstable" if dt > stable else "outside the accurate range"
+    problem = (f"timestep {dt:g} s is {what} for this scene (stable up to {stable:.3g} s at its "
+               f"largest force, accurate up to {limit:.3g} s)")
+    advice = f"use --timestep {scenes.short_timestep(scene.run.output_interval, limit)!r} or smaller"
+    slips = plausibility.mass_slips(scene)
+    if slips and dt <= limits.accurate_timestep(
+            chain.build(plausibility.with_plausible_masses(scene))):
+        raise InputError(scene.path, slips[0].key, f"{problem} only because of its masses: "
+                         f"{slips[0].problem}: {slips[0].likely}",
+                         f"{slips[0].fix}; only if the masses are meant, {advice}")
+    raise InputError(scene.path, key, problem, advice)
 
 
 def run_reference(model, check: bool = True, integrator: str = "verlet", collect=None):
@@ -178,7 +212,10 @@ def warnings_of(model, overlap: tuple[float, str], horizon: float | None, peak_t
     warning from the steps-per-contact-time rule of thumb."""
     from analysis.measure import health
     from analysis.model import limits
+    from analysis.setup import plausibility
     found = [] if verified else limits.timestep_warnings(model)
+    found += plausibility.warnings(model.scene)  # unit slips that can still make sense to run
+    found += arrival_warnings(model)
     found += health.overlap_warnings(overlap)
     if horizon is not None and peak_time > horizon:
         found.append(f"the wall peak at {peak_time * 1e3:.4g} ms comes after the predictability "
@@ -186,6 +223,22 @@ def warnings_of(model, overlap: tuple[float, str], horizon: float | None, peak_t
                      "change of the striker's speed moves the peak; only an ensemble of runs "
                      "gives a number to report")
     return found
+
+
+def arrival_warnings(model) -> list[str]:
+    """A warning when run.duration ends before the striker's pulse can reach the wall
+    (limits.wall_arrival_time: an estimate that errs early, so the warning does not fire on a
+    run whose pulse arrives); none without a wall or a pulse."""
+    from analysis.model import limits
+    arrival, duration = limits.wall_arrival_time(model), model.scene.run.duration
+    if arrival is None or duration >= arrival:
+        return []
+    longer = 10.0 ** math.ceil(math.log10(arrival / duration))  # the power of 10 that reaches
+    return [f"run.duration: {duration:g} s ends before the striker's pulse reaches the wall "
+            f"({arrival:.3g} s after impact at the earliest, by an estimate that errs early): "
+            f"the wall force holds no pulse; likely an exponent off "
+            f"({duration:g} for {duration * longer:g}); fix: make run.duration several times "
+            f"{arrival:.2g} s (the paper's runs: 2 ms, 10 ms for the 63 g rod)"]
 
 
 def predictability_horizon(model, reference_table, integrator: str = "verlet") -> float:
@@ -206,7 +259,8 @@ AUTO = "auto"  # --timestep auto: the largest timestep the error model gives for
 TOLERANCE = 1e-4  # default wall-peak tolerance of --timestep auto
 
 
-def auto_scene(scene, tolerance: float, integrator: str, max_hours: float = MAX_HOURS):
+def auto_scene(scene, tolerance: float, integrator: str, max_hours: float = MAX_HOURS,
+               max_output_gb: float = MAX_OUTPUT_GB):
     """The scene at the timestep the accuracy study's error model recommends for a wall-peak
     tolerance, checked on the scene (analysis.measure.auto_timestep), and what the summary
     records of the choice. The checking runs are guarded like the run (cost, memory) first."""
@@ -219,7 +273,7 @@ def auto_scene(scene, tolerance: float, integrator: str, max_hours: float = MAX_
     model = chain.build(scene)
     first, _ = auto_timestep.recommended_timestep(model, tolerance, integrator)
     checked_model(scene.with_run(timestep=first / 2.0), "reference", max_hours, "--timestep",
-                  keep_trajectory=False)
+                  keep_trajectory=False, max_output_gb=max_output_gb)
     choice = auto_timestep.verified_timestep(model, tolerance, integrator)
     chosen = {"tolerance": tolerance, **{k: v for k, v in choice.items() if k != "timestep_s"}}
     return scene.with_run(timestep=choice["timestep_s"]), chosen
@@ -235,7 +289,8 @@ def lammps_in_scratch(model):
 
 def prepare(scene, engine: str = "reference", timestep=None, duration=None,
             max_hours: float = MAX_HOURS, integrator: str = "verlet",
-            tolerance: float | None = None, signals_only: bool = False):
+            tolerance: float | None = None, signals_only: bool = False,
+            max_output_gb: float = MAX_OUTPUT_GB):
     """The checked model of a scene (a file's path or a Scene) for a run, and what the
     summary records of the timestep's choice: every guard refuses it here, before anything
     runs or is written (InputError). timestep AUTO picks the largest timestep the accuracy
@@ -259,8 +314,9 @@ def prepare(scene, engine: str = "reference", timestep=None, duration=None,
     chosen = {}
     if auto:
         scene, chosen = auto_scene(scene, TOLERANCE if tolerance is None else tolerance,
-                                   integrator, max_hours)
-    return checked_model(scene, engine, max_hours, key, keep_trajectory=not signals_only), chosen
+                                   integrator, max_hours, max_output_gb)
+    return checked_model(scene, engine, max_hours, key, keep_trajectory=not signals_only,
+                         max_output_gb=max_output_gb), chosen
 
 
 def run(model, engine: str = "reference", workdir=None, chosen: dict | None = None,
@@ -312,8 +368,8 @@ def run(model, engine: str = "reference", workdir=None, chosen: dict | None = No
 def simulate(scene, engine: str = "reference", workdir=None, timestep=None, duration=None,
              max_hours: float = MAX_HOURS, integrator: str = "verlet",
              tolerance: float | None = None, signals_only: bool = False,
-             keep_dumps: bool = False):
+             keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB):
     """One scene (a file's path or a Scene) in one engine, checked: prepare, then run."""
     model, chosen = prepare(scene, engine, timestep, duration, max_hours, integrator,
-                            tolerance, signals_only)
+                            tolerance, signals_only, max_output_gb)
     return run(model, engine, workdir, chosen, integrator, signals_only, keep_dumps)

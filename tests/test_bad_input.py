@@ -1,5 +1,7 @@
-"""Tier 5: the bad-input catalogue. Every malformed scene or command line exits with status 2
-and one line `error: FILE: KEY: problem; fix: ...`, and writes nothing into --out."""
+"""Tier 5: the bad-input catalogue. Every malformed scene or command line, and every unit slip
+that makes running pointless, exits with status 2 and one line `error: FILE: KEY: problem;
+fix: ...`, and writes nothing into --out (the slips that can still make sense to run are
+warnings: tests/unit/test_unit_slips.py)."""
 
 import pytest
 import yaml
@@ -116,6 +118,30 @@ SCENE_CASES = [
     ("a list, not a mapping", "- 1\n- 2\n", "(top level)"),
     ("huge chain", _nested("chain.count", 10**9), "run"),
     ("run of 1e12 steps", _nested("run.duration", 1.0e4), "run"),
+    # unit slips (analysis.setup.plausibility, analysis.runner.checked_model): the key, the
+    # value and the likely slip in the line
+    ("diameter in mm written as m", scene_data(bead_diameter=4.76),
+     ("bead_diameter: 4.76 m", "likely a length in mm written as m (4.76 for 0.00476)")),
+    ("diameter converted to m twice", scene_data(bead_diameter=4.76e-6),
+     ("bead_diameter: 4.76e-06 m", "converted from mm to m twice")),
+    ("steel bead mass in grams", _nested("chain.mass", 0.45),
+     ("chain[0].mass: 0.45 kg", "denser than any solid", "likely a mass in g written as kg")),
+    ("PTFE bead mass in grams", scene_data(chain=[{"material": "ptfe", "count": 3, "mass": 0.123}]),
+     ("chain[0].mass: 0.123 kg", "likely a mass in g written as kg (0.123 for 0.000123)")),
+    ("bead masses converted twice make the timestep too long",
+     scene_data(chain=[{"material": "steel316", "count": 3, "mass": 0.45e-6}],
+                run={"duration": 1.0e-4, "timestep": 5.0e-8, "output_interval": 1.0e-6}),
+     ("chain[0].mass: timestep 5e-08 s", "only because of its masses",
+      "converted from g to kg twice", "only if the masses are meant, use --timestep")),
+    ("velocity in mm/s", _nested("striker.velocity", 280.0),
+     ("striker.velocity: 280 m/s", "likely a speed in mm/s written as m/s (280 for 0.28)")),
+    ("drop height giving over 50 m/s", scene_data(striker={"material": "al2o3", "mass": 0.47e-3,
+                                                          "drop_height": 399.0}),
+     ("striker.drop_height: 399 m", "88.5 m/s", "likely a length in mm written as m")),
+    ("output over 1 GB: a sample every step for 0.1 s",
+     scene_data(run={"duration": 0.1, "timestep": 1.0e-8, "output_interval": 1.0e-8}),
+     ("run.output_interval: run.duration 0.1 s sampled every run.output_interval 1e-08 s",
+      "over the limit of 1 GB", "--max-output-gb")),
 ]
 
 
@@ -129,10 +155,12 @@ def _write(tmp_path, case):
 
 
 def _one_line_error(capsys, words, path=None):
+    """The one line on stderr, with words (a string, or a tuple of strings all in it)."""
     lines = capsys.readouterr().err.strip().splitlines()
     assert len(lines) == 1, lines
     line = lines[0]
-    assert line.startswith("error: ") and "; fix: " in line and words in line, line
+    assert line.startswith("error: ") and "; fix: " in line, line
+    assert all(w in line for w in ((words,) if isinstance(words, str) else words)), line
     if path is not None:
         assert str(path) in line
     return line
@@ -158,7 +186,12 @@ CLI_CASES = [
     ("duration 0", ["--duration", "0"], "--duration"),
     ("duration NaN", ["--duration", "nan"], "--duration"),
     ("duration negative", ["--duration=-1"], "--duration"),
-    ("max hours exceeded", ["--duration", "1.0", "--max-hours", "1e-9"], "--max-hours"),
+    # 0.1 s: 1 s would write over 1 GB, refused by the output guard before the hours are asked
+    ("max hours exceeded", ["--duration", "0.1", "--max-hours", "1e-9"], "--max-hours"),
+    ("output over 1 GB: a duration of 1 s at the paper's output interval", ["--duration", "1.0"],
+     ("run.duration 1 s sampled every run.output_interval 5e-07 s", "GB, over the limit of 1 GB")),
+    ("max output exceeded", ["--duration", "1e-3", "--max-output-gb", "1e-4"],
+     ("run.output_interval:", "over the limit of 0.0001 GB", "--max-output-gb")),
 ]
 
 

@@ -17,6 +17,13 @@ The figures are measured on this project's 2-core machine by benchmarks/scale.py
   types whatever the length (one type per body made them grow as N^2: 4.5 GB at 10 000
   beads, and 32 000 beads failed to allocate).
 
+What a run writes, measured on seven paper and hard scenes (10 001 to 100 001 samples, the
+LAMMPS dumps on two): signals.csv 13-22 bytes per value (numbers at %.17g and a comma; zeros
+are short); trajectory.npz 2.9-5.6 bytes per sampled value (Trajectory.save packs and deflates
+them: open contacts write zeros that compress to almost nothing, so the precompressed chains,
+always in contact, write the most); LAMMPS' atoms and contacts dumps, text at %.17g, 35-38
+bytes per sampled value (on disk until they are read back; kept with --keep-dumps).
+
 The estimates are rough (a factor of 2) and exist to refuse runs that could never finish or
 fit, not to time them.
 """
@@ -37,10 +44,27 @@ LAMMPS_BYTES_PER_BODY = 1000.0
 LAMMPS_BYTES_PER_STEP = 16.0           # the wall force and a step counter, every step
 LAMMPS_BYTES_PER_SAMPLED_VALUE = 200.0  # reading the dumps
 BYTES_PER_VALUE = 8 * 4                 # each sampled float64, held ~4 times (arrays, tables, CSV)
+# Written: the upper ends of the measurements above, so that the output is not underestimated
+CSV_BYTES_PER_VALUE = 22.0
+NPZ_BYTES_PER_VALUE = 5.6
+DUMP_BYTES_PER_VALUE = 38.0
 
 
 def samples(scene: Scene) -> int:
     return scene.run.steps // scene.run.steps_per_output + 1
+
+
+def sampled_values(scene: Scene) -> int:
+    """The trajectory's numbers: each sample's z and v of every body, contact forces, wall."""
+    return samples(scene) * (3 * (scene.bead_count + 1) + 1)
+
+
+def signal_values(scene: Scene) -> int:
+    """The signals table's numbers: each sample's time, wall, sensors, the four energies
+    (kinetic, elastic, potential, total), one per section, and with damping the dissipated
+    energy and the balance (analysis.measure.observables.signals)."""
+    energies = 4 + len(scene.chain) + (2 if scene.dissipation is not None else 0)
+    return samples(scene) * (2 + len(scene.sensors) + energies)
 
 
 def seconds(scene: Scene, engine: str) -> float:
@@ -59,13 +83,23 @@ def memory_bytes(scene: Scene, engine: str, keep_trajectory: bool = True) -> flo
     body are held one chunk at a time (reference.CHUNK_VALUES) and the signals table per
     sample: memory follows the output."""
     n = scene.bead_count + 1
-    values = samples(scene) * (3 * n + 1)  # z, v, contact forces, wall
+    values = sampled_values(scene)
     if engine == "reference" and not keep_trajectory:
-        columns = 4 + len(scene.sensors) + 2 * len(scene.chain)  # time, wall, sensors, energies
-        values = min(values, CHUNK_VALUES) + samples(scene) * columns
+        values = min(values, CHUNK_VALUES) + signal_values(scene)
     held = values * BYTES_PER_VALUE + n * REFERENCE_BYTES_PER_BODY
     if engine == "reference":
         return held
     wall = LAMMPS_BYTES_PER_STEP * scene.run.steps if scene.wall is not None else 0.0
     return (held + LAMMPS_BASE_BYTES + n * LAMMPS_BYTES_PER_BODY + wall
             + values * LAMMPS_BYTES_PER_SAMPLED_VALUE)
+
+
+def output_bytes(scene: Scene, engine: str, keep_trajectory: bool = True) -> float:
+    """Estimated bytes a run writes (from the scene alone): signals.csv, trajectory.npz
+    (unless the trajectory is not kept), and LAMMPS' dumps, on disk until they are read."""
+    written = signal_values(scene) * CSV_BYTES_PER_VALUE
+    if keep_trajectory:
+        written += sampled_values(scene) * NPZ_BYTES_PER_VALUE
+    if engine == "lammps":
+        written += sampled_values(scene) * DUMP_BYTES_PER_VALUE
+    return written

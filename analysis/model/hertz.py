@@ -50,6 +50,12 @@ def overlap(force, k):
     return (force / k) ** (2.0 / 3.0)
 
 
+def linear_stiffness(k, force):
+    """dF/d delta of a contact carrying force F: 3/2 k^(2/3) F^(1/3) (N/m), its stiffness for
+    small motions about F."""
+    return 1.5 * k ** (2.0 / 3.0) * force ** (1.0 / 3.0)
+
+
 def reduced_mass(m1: float, m2: float | None) -> float:
     """m* of a collision; m2 None is an immovable body."""
     return m1 if m2 is None else m1 * m2 / (m1 + m2)

@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from analysis.model import hertz
 from analysis.model.chain import ChainModel
 
 # omega_max dt beyond which a run is refused. 2 is the stability limit (measured on the
@@ -32,29 +33,63 @@ STEPS_PER_CONTACT_TIME = 50
 HERTZ_OVERLAP_LIMIT = 0.02
 
 
+def _contacts(model: ChainModel) -> tuple[np.ndarray, np.ndarray]:
+    """Each contact's stiffness k (N/m^1.5) and static force (N): the contacts, then the wall."""
+    k, static = list(model.contact_stiffness), list(model.static_contact_force)
+    if model.wall is not None:
+        k.append(model.wall.stiffness)
+        static.append(model.static_wall_force)
+    return np.array(k), np.array(static)
+
+
 def largest_force(model: ChainModel) -> np.ndarray:
     """Upper bound (N) of each contact's force (contacts, then the wall): its static load
     plus the force at which the contact alone would store the striker's whole energy E,
     F = k^(2/5) (5 E / 2)^(3/5) (from U = 2/5 k delta^(5/2))."""
-    energy = model.striker_energy()
-    k = list(model.contact_stiffness)
-    static = list(model.static_contact_force)
-    if model.wall is not None:
-        k.append(model.wall.stiffness)
-        static.append(model.static_wall_force)
-    k, static = np.array(k), np.array(static)
-    return static + k ** 0.4 * (2.5 * energy) ** 0.6
+    k, static = _contacts(model)
+    return static + k ** 0.4 * (2.5 * model.striker_energy()) ** 0.6
 
 
 def highest_frequency(model: ChainModel) -> float:
     """Upper bound of the chain's highest angular frequency (rad/s) at the largest forces."""
-    force = largest_force(model)
-    k = np.append(model.contact_stiffness, model.wall.stiffness if model.wall else [])
+    k, _ = _contacts(model)
     lighter = np.minimum(model.mass[:-1], model.mass[1:])
     if model.wall is not None:
         lighter = np.append(lighter, model.mass[-1])
-    k_lin = 1.5 * k ** (2.0 / 3.0) * force ** (1.0 / 3.0)
+    k_lin = hertz.linear_stiffness(k, largest_force(model))
     return float((2.0 * np.sqrt(k_lin / lighter)).max()) if k_lin.size else 0.0
+
+
+def wall_arrival_time(model: ChainModel) -> float | None:
+    """Estimated time (s) from the striker's impact until its pulse reaches the wall, or None
+    without a wall (nothing to reach) or without a pulse (a striker at rest).
+
+    The pulse crosses each bead (its diameter D, from its top contact to the contact below)
+    at the faster of two speeds: the Nesterenko solitary-wave speed
+    (hertz.solitary_wave_speed) at the largest force the contact below can carry
+    (largest_force: the striker's whole energy in that one contact, static load included),
+    with the bead's own density (its mass over its volume: a light bead is crossed fast);
+    and the long-wave sound speed at the contact's static load, D sqrt(k_lin / m) (the
+    solitary-wave formula assumes no precompression; a strongly precompressed chain carries
+    waves up to 1.37x faster). Both overestimate the speed, so the estimate errs early: on
+    the 21 scenes with a wall of inputs/scenes/ and inputs/scenes/hard/ (the 63 g shocks
+    included, whose force bound is the loosest) the wall force first reaches half its peak
+    1.08-2.5x later than this."""
+    energy = model.striker_energy()
+    if model.wall is None or energy <= 0.0:
+        return None
+    scene = model.scene
+    diameter = scene.bead_diameter
+    beads = [s.material for s in scene.chain for _ in range(s.count)]
+    youngs = np.array([m.youngs_modulus for m in beads])
+    poisson = np.array([m.poisson_ratio for m in beads])
+    k, static = _contacts(model)  # contact b joins body b and b + 1: below bead b is contact b
+    mass = model.mass[1:]
+    density = mass / (np.pi * diameter**3 / 6.0)
+    solitary = hertz.solitary_wave_speed(youngs, poisson, density, diameter,
+                                         largest_force(model)[1:])
+    sound = diameter * np.sqrt(hertz.linear_stiffness(k[1:], static[1:]) / mass)
+    return float(np.sum(diameter / np.maximum(solitary, sound)))
 
 
 def stable_timestep(model: ChainModel) -> float:

@@ -28,7 +28,7 @@ from pathlib import Path
 
 from analysis import paths, runner
 from analysis.files import atomic_write, write_json
-from analysis.runner import MAX_HOURS
+from analysis.runner import MAX_HOURS, MAX_OUTPUT_GB
 
 
 def save_trajectory(traj, path) -> None:
@@ -83,7 +83,7 @@ def output_folder(out, key: str = "--out") -> Path:
 def simulate(scene_path, engine: str, out, timestep=None, duration=None,
              max_hours: float = MAX_HOURS, integrator: str = "verlet",
              tolerance: float | None = None, signals_only: bool = False,
-             keep_dumps: bool = False) -> dict:
+             keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB) -> dict:
     """Simulate the scene (analysis.runner.simulate); write out/trajectory.npz (not with
     signals_only), out/signals.csv and out/summary.json (and, for LAMMPS, its input, data and
     log in out/run/, and its dumps with keep_dumps). All files are written into a folder
@@ -91,7 +91,7 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
     nothing. Each warning is also printed to stderr."""
     from analysis.files import staged_dir
     model, chosen = runner.prepare(scene_path, engine, timestep, duration, max_hours,
-                                   integrator, tolerance, signals_only)
+                                   integrator, tolerance, signals_only, max_output_gb)
     with staged_dir(output_folder(out)) as tmp:
         run = runner.run(model, engine, tmp / "run", chosen, integrator, signals_only,
                          keep_dumps)

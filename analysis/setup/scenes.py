@@ -2,7 +2,8 @@
 
 ``load`` validates the file against the closed schema inputs/schemas/scene.schema.json,
 then checks what a schema cannot (materials exist, bead numbers are in the chain, the
-output interval is a whole number of timesteps), and returns a frozen ``Scene``.
+output interval is a whole number of timesteps, no unit slip that makes running pointless:
+analysis.setup.plausibility), and returns a frozen ``Scene``.
 ``figure_scenes`` reads which scenes each figure across scenes shows (their ``figures`` key);
 ``dump`` writes a Scene back as a file that loads to the same scene.
 Lengths in m, masses in kg, forces in N, times in s; bead 1 is the top bead.
@@ -16,6 +17,7 @@ import yaml
 
 from analysis.errors import InputError
 from analysis.paths import MATERIALS
+from analysis.setup import plausibility
 from analysis.setup.materials import Material, load_materials
 from analysis.setup.schema import load_validated
 
@@ -133,6 +135,15 @@ def is_whole(ratio: float) -> bool:
     return abs(ratio - round(ratio)) <= 1e-9 * max(1.0, abs(ratio)) and round(ratio) >= 1
 
 
+def short_timestep(interval: float, largest: float) -> float:
+    """The largest timestep within largest (s) that divides interval into 2^a 5^b steps: it has
+    as few digits as the interval (5e-07 / 20 = 2.5e-08), so it can be typed as printed and
+    the output interval accepts it (is_whole), unlike a rounded limit (3.8e-08)."""
+    ratio = interval / largest * (1.0 + 1e-9)  # the 12 digits kept below stay within largest
+    steps = min(2**a * 5**b for a in range(64) for b in range(28) if 2**a * 5**b >= ratio)
+    return float(f"{interval / steps:.12g}")
+
+
 def _check_run(run: Run, path, interval_key: str, duration_key: str,
                timestep_key: str = "run.timestep") -> None:
     for key, value in ((timestep_key, run.timestep), (duration_key, run.duration)):
@@ -218,11 +229,13 @@ def load(path, materials_path=MATERIALS) -> Scene:
     run = Run(**data["run"])
     _check_run(run, path, "run.output_interval", "run.duration")
 
-    return Scene(name=data["name"], description=data.get("description", ""), path=str(path),
-                 bead_diameter=diameter, chain=chain, striker=striker, wall=wall,
-                 gravity=gravity, added_force=added, sensors=sensors, run=run,
-                 figures=tuple(data.get("figures", ())),
-                 dissipation=_dissipation(data.get("dissipation"), materials, path))
+    scene = Scene(name=data["name"], description=data.get("description", ""), path=str(path),
+                  bead_diameter=diameter, chain=chain, striker=striker, wall=wall,
+                  gravity=gravity, added_force=added, sensors=sensors, run=run,
+                  figures=tuple(data.get("figures", ())),
+                  dissipation=_dissipation(data.get("dissipation"), materials, path))
+    plausibility.refuse(scene)  # unit slips that make running pointless (the rest: warnings)
+    return scene
 
 
 def _dissipation(data: dict | None, materials: dict, path) -> DissipationSpec | None:
