@@ -54,13 +54,13 @@ def _simulate(args):
     print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
                                     integrator=args.integrator, tolerance=args.tolerance,
                                     signals_only=args.signals_only, keep_dumps=args.keep_dumps,
-                                    **_run_options(args))))
+                                    max_output_gb=args.max_output_gb, **_run_options(args))))
 
 
 def _run_both(args):
     from analysis.measure.compare import describe_both
     summary = steps.run(args.scene, args.out, args.timestep, args.duration, args.max_hours,
-                        args.tolerance)
+                        args.tolerance, args.max_output_gb)
     print("\n".join([*describe_both(summary), f"wrote {args.out}: {paths.SUMMARY}, "
                       f"{paths.COMPARISON}, reference/, lammps/, {paths.FIGURES}/"]))
 
@@ -274,6 +274,9 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     def max_hours(c, help="refuse a run estimated to take longer, in hours"):
         c.add_argument("--max-hours", type=float, default=runner.MAX_HOURS, metavar="H",
                        help=help)
+        c.add_argument("--max-output-gb", type=float, default=runner.MAX_OUTPUT_GB,
+                       metavar="GB", help="refuse a run estimated to write more, in GB "
+                       "(signals, trajectory and LAMMPS' dumps)")
 
     # the commands a user runs, in the order of their help
     both = command("run", _run_both, "run one scene in both engines (reference and LAMMPS), "

@@ -30,7 +30,7 @@ from pathlib import Path
 
 from analysis import paths, runner
 from analysis.files import atomic_write, write_json
-from analysis.runner import MAX_HOURS
+from analysis.runner import MAX_HOURS, MAX_OUTPUT_GB
 
 
 def save_trajectory(traj, path) -> None:
@@ -85,7 +85,7 @@ def output_folder(out, key: str = "--out") -> Path:
 def simulate(scene_path, engine: str, out, timestep=None, duration=None,
              max_hours: float = MAX_HOURS, integrator: str = "verlet",
              tolerance: float | None = None, signals_only: bool = False,
-             keep_dumps: bool = False) -> dict:
+             keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB) -> dict:
     """Simulate the scene (analysis.runner.simulate); write out/trajectory.npz (not with
     signals_only), out/signals.csv and out/summary.json (and, for LAMMPS, its input, data and
     log in out/run/, and its dumps with keep_dumps). All files are written into a folder
@@ -94,7 +94,7 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
     from analysis.files import staged_dir
     # the provenance names the scene by its absolute path: plot finds it from any folder
     model, chosen = runner.prepare(Path(scene_path).absolute(), engine, timestep, duration,
-                                   max_hours, integrator, tolerance, signals_only)
+                                   max_hours, integrator, tolerance, signals_only, max_output_gb)
     with staged_dir(output_folder(out)) as tmp:
         run = runner.run(model, engine, tmp / "run", chosen, integrator, signals_only,
                          keep_dumps)
@@ -114,7 +114,7 @@ def write_simulated(run, folder) -> dict:
 
 
 def run(scene_path, out, timestep=None, duration=None, max_hours: float = MAX_HOURS,
-        tolerance: float | None = None) -> dict:
+        tolerance: float | None = None, max_output_gb: float = runner.MAX_OUTPUT_GB) -> dict:
     """One scene in both engines (analysis.runner.prepare_both, run_both: simulate's guards,
     both refused before either runs) into the folder out: reference/ and lammps/ as simulate
     writes a run folder, comparison.json (analysis.measure.compare, as compare writes it),
@@ -124,7 +124,7 @@ def run(scene_path, out, timestep=None, duration=None, max_hours: float = MAX_HO
     from analysis.files import staged_dir
     from analysis.measure import compare as engines
     model, chosen = runner.prepare_both(Path(scene_path).absolute(), timestep, duration,
-                                        max_hours, tolerance)  # absolute: as simulate's
+                                        max_hours, tolerance, max_output_gb)  # as simulate's
     with staged_dir(output_folder(out)) as tmp:
         reference, lammps, twin = runner.run_both(
             model, paths.engine_in(tmp, "lammps") / "run", chosen)
