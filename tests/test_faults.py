@@ -49,7 +49,8 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
                             str(out), "--duration", "1e-4"], cwd=REPO, capture_output=True)
     assert first.returncode == 0
     before = (out / "summary.json").read_text()
-    proc = start(out, "--duration", "2.0", "--timestep", "1e-8")  # 2e8 steps: ~12 s
+    proc = start(out, "--duration", "2.0", "--timestep", "1e-8",  # 2e8 steps: ~12 s
+                 "--max-output-gb", "4")  # 3.1 GB estimated: allowed, the run is stopped first
     _wait_until_running(proc, 3.0)
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
@@ -64,7 +65,8 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
 
 @pytest.mark.lammps
 def test_killing_simulate_ends_lammps_too(tmp_path, start):
-    proc = start(tmp_path / "out", "--engine", "lammps", "--duration", "0.5")  # 5e7 steps
+    proc = start(tmp_path / "out", "--engine", "lammps", "--duration", "0.5",  # 5e7 steps
+                 "--max-output-gb", "8")  # 4.6 GB estimated (dumps): allowed, lmp is killed first
     deadline = time.time() + 30
     lmp = []
     while time.time() < deadline and not lmp:
