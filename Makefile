@@ -13,6 +13,9 @@ CORES  ?= 2
 $(STAMP): envs/requirements.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/requirements.txt
+	# the command granular-containers, from this checkout (editable: a path in site-packages)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps \
+		--no-build-isolation -e .
 	touch $(STAMP)
 
 reproduce: $(STAMP)
