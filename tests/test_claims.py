@@ -1,6 +1,7 @@
 """The claims as data: verdict rules on stub values, the measures on stub runs, and claims
 measured end to end on a paper scene in both engines."""
 
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -18,12 +19,22 @@ from analysis.paths import SCENES
 @pytest.mark.parametrize("value,band", [(1.05, "agrees"), (0.91, "agrees"), (1.25, "close"),
                                         (0.75, "close"), (1.31, "differs"), (0.5, "differs")])
 def test_near_bands(value, band):
-    assert Near(1.0, " N")((value,)).startswith(f"{band} (")
+    assert Near("numerical", paper="1 N")((value,)).startswith(f"{band} (")
 
 
 def test_near_words_scale_and_note():
-    verdict = Near(28.0, " %", scale=100.0, note="calibrated")((0.25,))
-    assert verdict == "close (11% below the paper's 28 %); calibrated"
+    verdict = Near("numerical", scale=100.0, note="calibrated", paper="~28%")((0.25,))
+    assert verdict == "close (11 % below the paper's numerical ~28%); calibrated"
+
+
+def test_a_near_verdict_takes_its_target_from_the_claims_paper_value_of_its_kind():
+    claim = next(c for c in CLAIMS if c.key == "uniform_over_single")  # ~3x numerical, ~5x exp.
+    assert claim.verdict.target == 3.0 and claim.verdict((3.0,)).endswith("numerical ~3x)")
+    experimental = replace(claim, verdict=replace(claim.verdict, kind="experimental")).verdict
+    assert experimental.target == 5.0
+    assert experimental((5.5,)) == "agrees (10 % above the paper's experimental ~5x)"
+    with pytest.raises(ValueError, match="uniform_wall.*experimental"):
+        replace(CLAIMS[0], verdict=replace(CLAIMS[0].verdict, kind="experimental"))
 
 
 def test_direction():

@@ -3,8 +3,9 @@
 A claim names its scenes once (by file name), a ``measure`` that takes one ``Run`` per scene,
 in that order, and returns a tuple of numbers (with the methods of analysis.measure), how to
 ``show`` them, and a ``verdict`` rule. Sections and contacts come from each run's model.
-Nothing here is tuned to the paper: a verdict is a fixed band around the paper's value
-(``Near``) or the direction of the effect the paper describes (``Direction``).
+Nothing here is tuned to the paper: a verdict is a fixed band around one of the paper's two
+values, numerical or experimental, which it names (``Near``), or the direction of the effect
+the paper describes (``Direction``).
 
 ``evaluate`` takes any RunSource (analysis.measure.runs): a results folder or runs held
 in memory.
@@ -12,7 +13,8 @@ in memory.
 
 import re
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from decimal import Decimal
 
 import numpy as np
 
@@ -23,20 +25,67 @@ from analysis.model import hertz
 
 # ---- verdict rules ------------------------------------------------------------------------
 
+PAPER_KINDS = ("numerical", "experimental")  # a claim's two paper values: paper_<kind>
+AGREES, CLOSE = 0.10, 0.30  # Near's bands: a gap up to AGREES agrees, up to CLOSE is close
+BANDS = (AGREES, CLOSE)
+
+
+def paper_number(text: str) -> float | None:
+    """The number in a paper value as a Claim writes it ("~20 N" -> 20.0, "3.4x" -> 3.4),
+    None where the paper gives none ("")."""
+    found = re.search(r"\d+(?:\.\d+)?", text)
+    return float(found[0]) if found else None
+
+
+def _side(a, b) -> int:
+    return (a > b) - (a < b)
+
+
+def percent(fraction: float, digits: int = 0, sign: bool = False,
+            edges: tuple[float, ...] = ()) -> str:
+    """A fraction as the report writes a percentage ("-17.7 %"), with digits decimals or, where
+    a verdict's band edges (fractions) sit nearby, the fewest more that keep the shown number on
+    the same side of every edge as the fraction itself (on an edge only if it is on it): a gap
+    of 10.04 % is "close", and shown as 10 % or 10.0 % it would read as "agrees"."""
+    fraction = float(fraction)  # a numpy float's comparisons are numpy booleans
+    value = fraction * 100
+    for places in range(digits, 18):  # 17 decimals part any two doubles of a percentage's size
+        shown = f"{value:{'+' if sign else ''}.{places}f}"
+        # the shown decimal against each edge as written (0.3 is 30 %, not 30.000000000000004)
+        if all(_side(abs(Decimal(shown)), Decimal(repr(e)) * 100) == _side(abs(fraction), e)
+               for e in edges):
+            break
+    return f"{shown} %"
+
+
 @dataclass(frozen=True)
 class Near:
-    """Against a paper value: within 10 % agrees, within 30 % is close, else differs."""
+    """Against one of the claim's paper values (kind: "numerical" or "experimental"): a gap
+    within AGREES agrees, within CLOSE is close, else differs. The band is decided on the
+    unrounded gap, and the verdict names the value it compares with, as the paper writes it."""
 
-    target: float
-    unit: str = ""
+    kind: str
     scale: float = 1.0  # multiplies the first measured value into the paper's unit
     note: str = ""      # appended to the verdict
+    paper: str = ""     # that paper value's text ("~20 N"): set by the Claim from paper_<kind>
+
+    @property
+    def target(self) -> float:
+        return paper_number(self.paper)
+
+    @property
+    def against(self) -> str:
+        """The value compared with, in words ("the paper's numerical ~20 N")."""
+        return f"the paper's {self.kind} {self.paper}"
+
+    def gap(self, values: tuple) -> float:
+        """The first value's relative distance from the paper's (positive: above it)."""
+        return (values[0] * self.scale - self.target) / self.target
 
     def __call__(self, values: tuple) -> str:
-        off = (values[0] * self.scale - self.target) / self.target
-        words = (f"{abs(off):.0%} {'above' if off > 0 else 'below'} the paper's "
-                 f"{self.target:g}{self.unit}")
-        band = "agrees" if abs(off) <= 0.10 else "close" if abs(off) <= 0.30 else "differs"
+        off = self.gap(values)
+        band = "agrees" if abs(off) <= AGREES else "close" if abs(off) <= CLOSE else "differs"
+        words = f"{percent(abs(off), edges=BANDS)} {'above' if off > 0 else 'below'} {self.against}"
         return f"{band} ({words})" + (f"; {self.note}" if self.note else "")
 
 
@@ -59,9 +108,20 @@ class Claim:
     scenes: tuple[str, ...]         # scene file names; measure gets one Run per scene
     measure: Callable[..., tuple]   # (*runs) -> numbers
     show: Callable[[tuple], str]    # numbers -> text for the table
-    verdict: Callable[[tuple], str]  # numbers -> verdict in words
+    verdict: Near | Direction       # numbers -> verdict in words
     paper_numerical: str = ""       # the paper's computed value, as the paper writes it
     paper_experimental: str = ""
+
+    def __post_init__(self):
+        # A Near verdict reads its target from the claim's paper value of its kind, so the
+        # number is written once; dataclasses.replace (another kind) reads it again.
+        if isinstance(self.verdict, Near):
+            kind = self.verdict.kind
+            text = getattr(self, f"paper_{kind}", "") if kind in PAPER_KINDS else ""
+            if paper_number(text) is None:
+                raise ValueError(f"claim {self.key}: its Near verdict is against the paper's "
+                                 f"{kind} value, and the claim gives none")
+            object.__setattr__(self, "verdict", replace(self.verdict, paper=text))
 
 
 # ---- measurements: functions of one Run -------------------------------------------------
@@ -145,38 +205,38 @@ CLAIMS = (
     Claim(key="uniform_wall", statement="Wall force of the uniform steel chain, solitary loading",
           paper_numerical="~20 N", scenes=("uniform_steel_solitary",), measure=each(wall_peak),
           show=lambda v: f"{v[0]:.2f} N",
-          verdict=Near(20.0, " N", note="calibrated: the drop height was chosen to give it")),
+          verdict=Near("numerical", note="calibrated: the drop height was chosen to give it")),
     Claim(key="single_wall",
           statement="Wall force of the single container (first and largest pulse)",
           paper_numerical="6.7 N", scenes=("single_container_solitary",), measure=each(wall_peak),
-          show=lambda v: f"{v[0]:.2f} N", verdict=Near(6.7, " N")),
+          show=lambda v: f"{v[0]:.2f} N", verdict=Near("numerical")),
     Claim(key="uniform_over_single",
           statement="Single container reduces the wall force vs uniform steel",
           paper_numerical="~3x", paper_experimental="~5x",
           scenes=("uniform_steel_solitary", "single_container_solitary"),
-          measure=ratio(wall_peak), show=lambda v: f"{v[0]:.2f}x", verdict=Near(3.0, "x")),
+          measure=ratio(wall_peak), show=lambda v: f"{v[0]:.2f}x", verdict=Near("numerical")),
     Claim(key="single_over_double", statement="Double container reduces it further vs the single",
           paper_numerical="3.4x", paper_experimental="2.4x",
           scenes=("single_container_solitary", "double_container_solitary"),
-          measure=ratio(wall_peak), show=lambda v: f"{v[0]:.2f}x", verdict=Near(3.4, "x")),
+          measure=ratio(wall_peak), show=lambda v: f"{v[0]:.2f}x", verdict=Near("numerical")),
     Claim(key="uniform_over_double", statement="Double container vs uniform steel chain",
           paper_numerical="~10x", scenes=("uniform_steel_solitary", "double_container_solitary"),
-          measure=ratio(wall_peak), show=lambda v: f"{v[0]:.2f}x", verdict=Near(10.0, "x")),
+          measure=ratio(wall_peak), show=lambda v: f"{v[0]:.2f}x", verdict=Near("numerical")),
     Claim(key="first_rebound_leak",
           statement="Energy leaked by the single container's PTFE at the first rebound",
           paper_numerical="~28%", scenes=("single_container_solitary",),
           measure=first_rebound_leak("ptfe"), show=lambda v: f"{v[0]:.1%}",
-          verdict=Near(28.0, " %", scale=100.0)),
+          verdict=Near("numerical", scale=100.0)),
     Claim(key="incident_length",
           statement="Length of the incident solitary pulse (top sensor, single container)",
           paper_experimental="~40 µs", scenes=("single_container_solitary",),
           measure=each(on_signal("top_N", metrics.pulse_width)),
-          show=lambda v: f"{v[0] * US:.1f} µs", verdict=Near(40.0, " µs", scale=US)),
+          show=lambda v: f"{v[0] * US:.1f} µs", verdict=Near("experimental", scale=US)),
     Claim(key="incident_amplitude",
           statement="Amplitude of the incident pulse (top sensor, single container)",
           paper_experimental="~8 N", scenes=("single_container_solitary",),
           measure=each(on_signal("top_N", lambda t, f: metrics.dynamic(f).max())),
-          show=lambda v: f"{v[0]:.2f} N", verdict=Near(8.0, " N")),
+          show=lambda v: f"{v[0]:.2f} N", verdict=Near("experimental")),
     Claim(key="double_train",
           statement="Train reaching the wall of the double container lasts over 1000 µs",
           paper_experimental="> 1000 µs", scenes=("double_container_solitary",),
@@ -188,13 +248,13 @@ CLAIMS = (
           paper_experimental="357 m/s", scenes=("single_container_solitary",),
           measure=speed_between(4, 10),
           show=show_speed,
-          verdict=Near(357.0, " m/s")),
+          verdict=Near("experimental")),
     Claim(key="ptfe_speed",
           statement="Signal speed in the PTFE section (single container, beads 13 to 20)",
           paper_experimental="137.4 m/s", scenes=("single_container_solitary",),
           measure=speed_between(13, 20),
           show=show_speed,
-          verdict=Near(137.4, " m/s")),
+          verdict=Near("experimental")),
     Claim(key="double_traps_longer",
           statement="The double container keeps the energy trapped longer than the single "
                     "(late energy in PTFE / striker energy)",
@@ -265,7 +325,9 @@ CLAIMS = (
           statement="Gravity has a weak effect at these amplitudes (single container wall peak "
                     "with and without gravity)",
           scenes=("single_container_solitary", "single_container_solitary_no_gravity"),
-          measure=each(wall_peak), show=lambda v: f"{v[0]:.2f} vs {v[1]:.2f} N ({v[0] / v[1] - 1:+.0%})",
+          measure=each(wall_peak),
+          show=lambda v: (f"{v[0]:.2f} vs {v[1]:.2f} N "
+                          f"({percent(v[0] / v[1] - 1, sign=True, edges=(WEAK,))})"),
           verdict=Direction(lambda v: abs(v[0] / v[1] - 1) < WEAK, f"under {WEAK * 100:g} % change",
                             f"gravity changes the wall peak by {WEAK * 100:g} % or more")),
 )
@@ -274,14 +336,6 @@ CLAIMS = (
 # The claims that give one scene's wall peak over another's (the first scene's over the
 # second's), chained from the uniform chain: the paper's wall peaks relative to it.
 WALL_PEAK_RATIOS = ("uniform_over_single", "single_over_double")
-PAPER_KINDS = ("numerical", "experimental")
-
-
-def paper_number(text: str) -> float | None:
-    """The number in a paper value as a Claim writes it ("~20 N" -> 20.0, "3.4x" -> 3.4),
-    None where the paper gives none ("")."""
-    found = re.search(r"\d+(?:\.\d+)?", text)
-    return float(found[0]) if found else None
 
 
 def paper_wall_peaks(kind: str) -> dict[str, float]:

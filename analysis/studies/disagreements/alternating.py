@@ -18,6 +18,7 @@ from analysis import paths
 from analysis.measure import metrics, observables
 from analysis.measure.runs import Run
 from analysis.paper import claims
+from analysis.paper.claims import percent
 from analysis.plots.style import plt, scene_label
 from analysis.setup import scenes
 from analysis.setup.scenes import Scene
@@ -26,7 +27,6 @@ from analysis.studies.disagreements.common import (
     claims_named,
     finish,
     load_scene,
-    percent,
     reading_chain,
     simulate,
     striker_speed_factors,
@@ -151,8 +151,8 @@ def run(config: dict, scenes_dir=paths.SCENES) -> dict:
     result = {
         "claim": CLAIM.key, "statement": CLAIM.statement,
         "readings": [{"name": "double_container",
-                      "label": f"double container {'-'.join(str(s.count) for s in double.chain)}"
-                               " (the claim's)"}]
+                      "label": "the claim's double container, sections of "
+                               f"{'-'.join(str(s.count) for s in double.chain)} beads from the top"}]
                     + [{"name": r["name"], "label": r["label"]} for r in config["readings"]],
         "measures": {n: {"short": m.short, "label": m.label, "unit": m.unit, "scale": m.scale,
                          "worse_when": "higher" if m.worse > 0 else "lower"}
@@ -167,13 +167,19 @@ def run(config: dict, scenes_dir=paths.SCENES) -> dict:
 
 # ---- the conclusion -----------------------------------------------------------------------
 
+def named(name: str) -> str:
+    """A reading as the report's words and tables name it ('soft section'); the report
+    defines each name by the reading's label (table: readings)."""
+    return f"'{scene_label(name)}'"
+
+
 def _names(names: list[str], total: int) -> str:
     """Reading names as a sentence lists them ("all 4" when that is all of them)."""
     if not names:
         return "none"
     if len(names) == total and total > 1:
         return f"all {total} readings"
-    quoted = [f"'{n.replace('_', ' ')}'" for n in names]
+    quoted = [named(n) for n in names]
     return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
 
 
@@ -299,8 +305,9 @@ def _mark(found: dict | None) -> str:
 
 
 def table(result: dict) -> dict:
-    """The report's tables: per striker, each arrangement's range by each measure, marked by
-    how it compares with the double container; the measures and the realisations."""
+    """The report's tables: the readings, each name as the tables and the conclusion use it
+    beside the label that defines it; per striker, each arrangement's range by each measure,
+    marked by how it compares with the double container; the measures and the realisations."""
     measures = result["measures"]
     tables = []
     for loading, found in result["loadings"].items():
@@ -308,13 +315,14 @@ def table(result: dict) -> dict:
         for reading in result["readings"]:
             name = reading["name"]
             compared = found["compared"].get(name)
-            rows.append({"arrangement": reading["label"], "cells": [
+            rows.append({"arrangement": named(name), "cells": [
                 _range(found["arrangements"][name][m], measures[m]["scale"],
                        DIGITS.get(measures[m]["unit"], 3))
                 + _mark(compared[m] if compared else None) for m in measures]})
         tables.append({"loading": loading, "scenes": found["scenes"],
                        "striker_g": found["striker_mass_kg"] * 1e3, "rows": rows})
-    return {"tables": tables,
+    return {"readings": [{"name": named(r["name"]), "label": r["label"]} for r in result["readings"]],
+            "tables": tables,
             "measures": [{"label": m["label"], "unit": m["unit"],
                           "worse_when": m["worse_when"]} for m in measures.values()],
             "realisations": result["realisations"]}

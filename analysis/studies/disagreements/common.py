@@ -209,11 +209,6 @@ def spans(values: list[float], chosen: list[bool], unit: str) -> str:
     return " and ".join(words) if words else "none"
 
 
-def percent(fraction: float, digits: int = 0, sign: bool = False) -> str:
-    """A fraction as the report writes a percentage ("-17.7 %")."""
-    return f"{fraction * 100:{'+' if sign else ''}.{digits}f} %"
-
-
 # ---- figures (in the style of analysis.paper.figures) -------------------------------------
 
 PAPER = {"color": "C3", "lw": 0.9, "ls": ":"}   # the paper's value

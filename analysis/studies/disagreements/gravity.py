@@ -10,6 +10,7 @@ import numpy as np
 
 from analysis import paths
 from analysis.paper import claims
+from analysis.paper.claims import percent
 from analysis.plots.style import plt, scene_label
 from analysis.studies.disagreements.common import (
     PAPER,
@@ -19,7 +20,6 @@ from analysis.studies.disagreements.common import (
     interpolated,
     load_scene,
     log_spaced,
-    percent,
     plain_log,
     simulate,
     weak_from,
@@ -71,8 +71,8 @@ def conclusion(result: dict) -> str:
     weak, paper, start = result["weak"], result["paper_amplitude_N"], result["weak_from_amplitude_N"]
     nominal = next(p for p in result["points"] if p["energy_factor"] == 1.0)
     pulse = result["largest_incident_change"]
-    on_pulse = (f"while it changes the incident pulse by at most {percent(pulse, 1)} at every "
-                "energy swept")
+    on_pulse = (f"while it changes the incident pulse by at most "
+                f"{percent(pulse, 1, edges=(weak,))} at every energy swept")
     though = ", though its effect on the incident pulse is" if pulse < weak else ""
     if start is not None and start <= paper:
         return (f"Gravity changes the single container's wall peak by less than {percent(weak)} "
@@ -82,15 +82,15 @@ def conclusion(result: dict) -> str:
         highest = result["points"][-1]
         text = (f"Gravity changes the single container's wall peak by {percent(weak)} or more up "
                 f"to the strongest striker swept ({highest['incident_amplitude_N']:.1f} N "
-                f"incident, {percent(highest['wall_peak_change'], 1, True)})")
+                f"incident, {percent(highest['wall_peak_change'], 1, True, (weak,))})")
     else:
         text = (f"Gravity changes the single container's wall peak by less than {percent(weak)} "
                 f"only from an incident amplitude of {start:.1f} N up "
                 f"({result['weak_from_energy_factor']:.1f}x the paper's striker energy)")
     return (f"{text}; at the paper's striker energy ({nominal['incident_amplitude_N']:.1f} N "
             f"incident; the experiment's ~{paper:g} N) it changes it by "
-            f"{percent(nominal['wall_peak_change'], 1, True)}, {on_pulse}: no amplitude near "
-            f"the paper's makes gravity's effect on the wall peak weak{though}.")
+            f"{percent(nominal['wall_peak_change'], 1, True, (weak,))}, {on_pulse}: no amplitude "
+            f"near the paper's makes gravity's effect on the wall peak weak{though}.")
 
 
 def figure(result: dict, base):
@@ -134,9 +134,9 @@ def table(result: dict) -> dict:
     and without gravity, their changes and the claim's verdict; from where the change is weak."""
     rows = [{"factor": f"{p['energy_factor']:.3g}", "speed": f"{p['striker_speed_m_s']:.3f}",
              "incident": f"{p['incident_amplitude_N']:.2f} / {p['incident_amplitude_no_gravity_N']:.2f}",
-             "incident_change": percent(p["incident_change"], 2, True),
+             "incident_change": percent(p["incident_change"], 2, True, (result["weak"],)),
              "wall": f"{p['wall_peak_N']:.2f} / {p['wall_peak_no_gravity_N']:.2f}",
-             "wall_change": percent(p["wall_peak_change"], 1, True),
+             "wall_change": percent(p["wall_peak_change"], 1, True, (result["weak"],)),
              "verdict": p["verdict"].split(":")[0]} for p in result["points"]]
     start = result["weak_from_amplitude_N"]
     return {"rows": rows, "weak": f"{result['weak'] * 100:g} %",

@@ -174,7 +174,8 @@ def _cases(result: dict, nominal: str, at_amplitude: str) -> list[tuple[dict, st
 
 def table(result: dict) -> dict:
     """The report's tables: per striker energy (and the interpolated runs), the amplitude, the
-    speed, the formula's speed and the claim's verdict; each sensor pair's speed in each case."""
+    speed, the formula's speed and the claim's verdict (and the value it is against); each
+    sensor pair's speed in each case."""
     checks = {"at_measured_speed": "run at the measured speed (interpolated)",
               "at_paper_amplitude": "run at the experiment's amplitude (interpolated)"}
     points = [(p, "the scenes' striker" if p["energy_factor"] == 1.0 else "")
@@ -190,4 +191,5 @@ def table(result: dict) -> dict:
              for i, (a, b) in enumerate(p["beads"] for p in result["nominal"]["pairs"])]
     return {"rows": rows, "pairs": pairs,
             "cases": [f"{label} ({case['amplitude_N']:.2f} N)" for case, label in cases],
-            "formula_force": f"{result['formula_force_N']:.2f}"}
+            "formula_force": f"{result['formula_force_N']:.2f}",
+            "verdict_against": CLAIM.verdict.against}

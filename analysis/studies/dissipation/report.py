@@ -30,19 +30,21 @@ def calibration_target() -> tuple[tuple[str, ...], float]:
     """The damped scenes of the calibration claim (upper, lower) and its experimental ratio."""
     claim = next(c for c in claims.CLAIMS if c.key == CALIBRATED)
     return damped_claim(claim).scenes, claims.paper_number(claim.paper_experimental)
-AGREES = 0.10  # the Near verdict's band: within 10 % of the experiment
+
+
 UNCHANGED = 0.02  # a distance from the experiment that moves by under 2 points is unchanged
 
 
 def experimental_verdict(claim: claims.Claim):
     """The claim's verdict rule against its experimental value (None if it has none): its
     Near band around the experiment's number, or its Direction (already the experiment's)."""
-    target = claims.paper_number(claim.paper_experimental)
-    if target is None:
+    if claims.paper_number(claim.paper_experimental) is None:
         return None
     if isinstance(claim.verdict, claims.Near):
         note = "calibrated: the damping was chosen to give it" if claim.key == CALIBRATED else ""
-        return replace(claim.verdict, target=target, note=note)
+        # the claim re-reads the paper's value of the new kind (claims.Claim.__post_init__)
+        return replace(claim, verdict=replace(claim.verdict, kind="experimental",
+                                              note=note)).verdict
     return claim.verdict
 
 
@@ -50,9 +52,7 @@ def off(claim: claims.Claim, values: tuple) -> float | None:
     """Relative distance of the claim's first number from the experiment's (None for a
     Direction claim)."""
     rule = experimental_verdict(claim)
-    if not isinstance(rule, claims.Near):
-        return None
-    return (values[0] * rule.scale - rule.target) / rule.target
+    return rule.gap(values) if isinstance(rule, claims.Near) else None
 
 
 def rows(runs: RunSource, available: set[str]) -> list[dict]:
@@ -89,10 +89,12 @@ def with_damped(claim_rows: list[dict], damped_rows: list[dict]) -> list[dict]:
 
 
 def _moved(row: dict) -> str:
-    """One Near claim against the experiment, elastic then damped, in words."""
+    """One Near claim against the experiment, elastic then damped, in words (the distances
+    shown on the side of the agreement band that the paragraph's grouping reads)."""
+    gaps = [claims.percent(abs(row[k]), edges=claims.BANDS) for k in ("elastic_off", "damped_off")]
     return (f"{row['claim'][0].lower()}{row['claim'][1:]}: {row['elastic']} elastic, "
             f"{row['damped']} damped, against {row['experimental']} "
-            f"({abs(row['elastic_off']):.0%} then {abs(row['damped_off']):.0%} off)")
+            f"({gaps[0]} then {gaps[1]} off)")
 
 
 def _speed_note(row: dict, measured_amplitude: str) -> str:
@@ -111,7 +113,7 @@ def _speed_note(row: dict, measured_amplitude: str) -> str:
 def paragraph(damped_rows: list[dict], dissipated: dict[str, float]) -> str:
     """What dissipation explains and what it does not, from the rows. Against the experiment,
     a claim's damped number is: explained, nearer than the elastic one and within the
-    agreement band (AGREES); narrowed, nearer by more than UNCHANGED but outside the band;
+    agreement band (claims.AGREES); narrowed, nearer by more than UNCHANGED but outside the band;
     unchanged, within UNCHANGED of the elastic distance; or farther. dissipated: damped
     scene -> fraction of the striker's energy dissipated by the end of the run."""
     tested = [r for r in damped_rows if not r["calibrated"]]
@@ -119,9 +121,9 @@ def paragraph(damped_rows: list[dict], dissipated: dict[str, float]) -> str:
     change = {r["key"]: abs(r["damped_off"]) - abs(r["elastic_off"]) for r in near}
     groups = {
         "It explains": [r for r in near if change[r["key"]] < -UNCHANGED
-                        and abs(r["damped_off"]) <= AGREES],
+                        and abs(r["damped_off"]) <= claims.AGREES],
         "It narrows, without closing, the gap in": [r for r in near if change[r["key"]] < -UNCHANGED
-                                                    and abs(r["damped_off"]) > AGREES],
+                                                    and abs(r["damped_off"]) > claims.AGREES],
         "It leaves essentially unchanged": [r for r in near if abs(change[r["key"]]) <= UNCHANGED],
         "It moves away from the experiment": [r for r in near if change[r["key"]] > UNCHANGED]}
     calibrated = next((r for r in damped_rows if r["calibrated"]), None)
@@ -142,7 +144,7 @@ def paragraph(damped_rows: list[dict], dissipated: dict[str, float]) -> str:
         if r["elastic_off"] is None:
             words.append(f"{r['claim']}: {r['elastic']} elastic ({r['elastic_verdict']}), "
                          f"{r['damped']} damped ({r['verdict']}).")
-        elif r["key"] == "steel_speed" and abs(r["damped_off"]) > AGREES:
+        elif r["key"] == "steel_speed" and abs(r["damped_off"]) > claims.AGREES:
             amplitude = next(c.paper_experimental for c in claims.CLAIMS
                              if c.key == "incident_amplitude")
             words.append(_speed_note(r, amplitude))
