@@ -232,7 +232,7 @@ def test_the_design_study_runs_through_the_pipeline_in_both_engines(tmp_path):
     for r in solitary["ranking"]:
         # the same equations at the same timestep: only round-off parts the engines up to the
         # horizon (1e-12 on the paper's scenes; AGREE_REL is 1e-6)
-        assert r["agree"] and r["relative_difference_within_horizon"] < 1e-9
+        assert r["agree_to_horizon"] and r["relative_difference_within_horizon"] < 1e-9
         assert r["reference_reduction_vs_uniform_steel"] > 1.0  # PTFE beads lower the peak
     shock = record["ensembles"]["design_shock_01"]
     assert len(shock["reference"]["wall_peak_N"]) == 4 and len(shock["lammps"]["wall_peak_N"]) == 2

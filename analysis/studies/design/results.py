@@ -25,6 +25,8 @@ ENSEMBLE_SAMPLES = 100  # output samples of a LAMMPS realisation at most: its wa
 AGREE_REL = 1e-6  # the engines "agree" on a scene's wall peak up to its horizon within this:
 # both integrate the same equations at the same timestep, so only round-off (1e-12 to 1e-10 on
 # the paper's scenes) parts them before the horizon
+P_REJECT = 0.05  # an ensemble's engines draw from one distribution unless a two-sample test's
+# p-value is at most this
 
 
 def ensemble(config: dict, loading: str, scene, lammps) -> dict:
@@ -62,10 +64,18 @@ def coarse_interval(run) -> float:
 
 
 def engine_values(results, name: str, ensemble_record: dict | None) -> dict:
-    """A written scene's wall peak in each engine and their agreement: the wall peaks up to
-    the predictability horizon (analysis.measure.compare) within AGREE_REL; a
-    single run whose wall peak comes after its horizon is flagged (the peak is one sample of
-    a chaotic evolution, which neither engine can vouch for)."""
+    """A written scene's wall peak in each engine and what their agreement was judged on.
+
+    A single run: ``agree_to_horizon``, the wall peaks up to the predictability horizon
+    (analysis.measure.compare) within AGREE_REL, beside ``whole_run_difference``, which after
+    the horizon of a chaotic scene may be anything; ``parted_after_horizon`` when they agree to
+    the horizon and not over the whole run (so at least one engine's peak comes after it: both
+    peaks before it would be the peaks up to it), and ``reference_peak_past_horizon`` when the
+    reference's peak does. Either way that peak is one sample of a chaotic evolution, which
+    neither engine can vouch for. An ensemble: ``agree_in_distribution``, no two-sample test
+    rejecting one distribution (a p-value at most P_REJECT; None without a test: fewer than
+    two LAMMPS realisations), beside ``statistic_difference``, of the engines' statistics on
+    the same realisations."""
     comparison = results.comparison(name)
     horizon = comparison["predictability_horizon_s"]
     common = {"chaotic": comparison["chaotic"], "predictability_horizon_s": horizon,
@@ -73,22 +83,56 @@ def engine_values(results, name: str, ensemble_record: dict | None) -> dict:
                   comparison["wall_peak_within_horizon_relative_difference"]}
     if ensemble_record is None:
         summaries = {e: results.summary(name, e) for e in ENGINES}
+        agree = common["relative_difference_within_horizon"] <= AGREE_REL
+        whole = comparison["wall_peak_relative_difference"]
         return {**{f"{e}_wall_peak_N": summaries[e]["wall_peak_N"] for e in ENGINES},
                 **common,
-                "relative_difference": comparison["wall_peak_relative_difference"],
-                "agree": common["relative_difference_within_horizon"] <= AGREE_REL,
+                "whole_run_difference": whole,
+                "agree_to_horizon": agree,
+                "parted_after_horizon": agree and whole > AGREE_REL,
                 "wall_peak_time_s": summaries["reference"]["wall_peak_time_s"],
-                "peak_past_horizon": comparison["chaotic"]
+                "reference_peak_past_horizon": comparison["chaotic"]
                 and summaries["reference"]["wall_peak_time_s"] > horizon}
     stats = {e: ensemble_record[e]["statistic_N"] for e in ENGINES}
-    same = ensemble_record.get("same_distribution", {})
+    same = ensemble_record.get("same_distribution")
     like = ensemble_record["reference"]["statistic_on_lammps_realisations_N"]
     return {**{f"{e}_wall_peak_N": stats[e] for e in ENGINES}, **common,
             "reference_on_lammps_realisations_N": like,
-            "relative_difference": abs(stats["lammps"] - like) / like,
-            # one distribution unless a two-sample test rejects it at 5 %
-            "agree": min(same.get("mann_whitney_p", 1.0), same.get("kolmogorov_smirnov_p", 1.0)) > 0.05,
-            "peak_past_horizon": False}  # judged on the ensemble, not on one run
+            "statistic_difference": abs(stats["lammps"] - like) / like,
+            "agree_in_distribution": None if same is None else
+            min(same["mann_whitney_p"], same["kolmogorov_smirnov_p"]) > P_REJECT,
+            # judged on the ensemble, not on one run
+            "parted_after_horizon": False, "reference_peak_past_horizon": False}
+
+
+def past_horizon(row: dict) -> bool:
+    """Whether a single run's wall peak, in either engine, comes after its horizon."""
+    return row["reference_peak_past_horizon"] or row["parted_after_horizon"]
+
+
+def engines_apart(row: dict, ensemble_record: dict | None = None) -> str:
+    """The ranking's cell on how far apart the engines are, saying what was compared: an
+    ensemble's statistics on the same realisations and the two-sample p-values; a single
+    run's wall peaks (relative difference) up to the horizon and, for a chaotic scene, over
+    the whole run, and whose peak comes after the horizon."""
+    if ensemble_record is not None:
+        text = f"{row['reference_on_lammps_realisations_N']:.4f} / {row['lammps_wall_peak_N']:.4f}"
+        same = ensemble_record.get("same_distribution")
+        if same is None:
+            return text + "; no two-sample test (fewer than 2 LAMMPS realisations)"
+        text += f"; p {same['mann_whitney_p']:.2f} / {same['kolmogorov_smirnov_p']:.2f}"
+        return text + ("" if row["agree_in_distribution"] else
+                       f": not one distribution (a p-value at most {P_REJECT:g})")
+    over = "" if row["agree_to_horizon"] else f" (over {AGREE_REL:.0e})"
+    if not row["chaotic"]:  # its horizon is the run's end: one comparison
+        return f"{row['whole_run_difference']:.1e}{over}"
+    text = (f"{row['relative_difference_within_horizon']:.1e} up to the horizon "
+            f"({row['predictability_horizon_s'] * 1e3:.2f} ms){over}, "
+            f"{row['whole_run_difference']:.1e} over the whole run")
+    if row["reference_peak_past_horizon"]:
+        return text + (f": the reference's peak, at {row['wall_peak_time_s'] * 1e3:.2f} ms, is "
+                       "past the horizon")
+    return text + (": an engine's peak is past the horizon" if row["parted_after_horizon"] else "")
 
 
 def gather(config: dict, search: dict, results, ensembles_by_scene: dict) -> dict:
@@ -151,9 +195,12 @@ def paragraph(config: dict, search: dict, gathered: dict) -> list[str]:
             f"Under the {loading} loading the best of {merged['candidates']} arrangements is "
             f"{best['arrangement']}: its {stat}wall peak is {best['reference_wall_peak_N']:.4g} N in "
             f"the reference and {best['lammps_wall_peak_N']:.4g} N in LAMMPS; {yard}. Its "
-            f"{layout['sections']} soft sections hold {', '.join(map(str, layout['lengths']))} "
-            f"beads and start at beads {', '.join(map(str, layout['starts']))} of "
-            f"{len(merged['ranking'][0]['order'])}.")
+            + (f"{layout['sections']} soft sections hold {', '.join(map(str, layout['lengths']))} "
+               f"beads and start at beads {', '.join(map(str, layout['starts']))}"
+               if layout["sections"] > 1 else
+               f"soft section holds {layout['lengths'][0]} beads and starts at bead "
+               f"{layout['starts'][0]}")
+            + f" of {len(merged['ranking'][0]['order'])}.")
         layouts = [soft_layout(r["order"]) for r in merged["ranking"]]
         out.append(
             f"Across the {len(layouts)} best: {_span([x['sections'] for x in layouts])} soft sections "
@@ -164,14 +211,19 @@ def paragraph(config: dict, search: dict, gathered: dict) -> list[str]:
                 "; many short soft sections, each pair of interfaces a partial reflector, spread "
                 "along the chain, where the paper's containers hold two long ones"
                 if min(x["sections"] for x in layouts) > 2 else "") + ".")
-        chaotic = [r["rank"] for r in entry["ranking"] if r["peak_past_horizon"]]
+        chaotic = [r for r in entry["ranking"] if past_horizon(r)]
         if chaotic:
+            several = len(chaotic) > 1
+            apart = "; ".join(
+                f"rank {r['rank']}: {r['relative_difference_within_horizon']:.1e} up to it, "
+                f"{r['whole_run_difference']:.1e} over the whole run" for r in chaotic)
             out.append(
-                f"Of the {len(entry['ranking'])} best, rank{'s' if len(chaotic) > 1 else ''} "
-                f"{', '.join(map(str, chaotic))} {'are' if len(chaotic) > 1 else 'is'} chaotic within "
-                f"the window with the wall peak after the predictability horizon: that peak is one "
-                f"sample of a chaotic evolution (the engines part there), not a property of the "
-                f"arrangement the search can vouch for.")
+                f"Of the {len(entry['ranking'])} best, rank{'s' if several else ''} "
+                f"{', '.join(str(r['rank']) for r in chaotic)} {'are' if several else 'is'} "
+                f"chaotic within the window with a wall peak after the predictability horizon, so "
+                f"the engines agree on the wall peak only up to the horizon ({apart}): that peak "
+                f"is one sample of a chaotic evolution, not a property of the arrangement the "
+                f"search can vouch for.")
         starts = merged["annealing"]
         out.append(
             f"The exhaustive search over at most {merged['space']['exhaustive']['max_blocks']} "
