@@ -37,7 +37,7 @@ def test_report_quotes_the_code_and_lists_every_scene(make_model, tmp_path):
     report.write(runs, [name], [figure], out, claims_out)
     text = out.read_text()
     assert f"| {name} | " in text                                  # the cross-code row
-    assert report.docstring(observables.wall_peak) in text         # a method, quoted
+    assert report.method_text("Sampled wall peak", observables.wall_peak) in text  # quoted
     assert f"1 + {compare.PERTURBATION:g}" in text                 # the constant, not prose
     assert f"]({name}/figures/forces.png)" in text                 # relative to the report
     assert json.loads(claims_out.read_text()) == []                # no paper scene: no claim

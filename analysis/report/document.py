@@ -3,6 +3,7 @@ cross-code comparisons and the figures."""
 
 import inspect
 import json
+import re
 from pathlib import Path
 
 from analysis import paths, provenance
@@ -32,8 +33,23 @@ METHODS = [("Wall peak", observables.step_wall_peak),
 
 
 def docstring(function) -> str:
-    """A function's docstring on one line."""
-    return " ".join(inspect.getdoc(function).split())
+    """A function's docstring on one line, each constant of its module it names (an ALL-CAPS
+    name: DEPARTURE) followed by its value, so the report never prints a bare name."""
+    module = inspect.getmodule(function)
+
+    def valued(match):
+        value = getattr(module, match.group(0), None)
+        return f"{match.group(0)} ({value:g})" if isinstance(value, int | float) else match.group(0)
+
+    return re.sub(r"\b[A-Z][A-Z0-9_]{2,}\b", valued, " ".join(inspect.getdoc(function).split()))
+
+
+def method_text(name: str, function) -> str:
+    """How a quantity is measured, as the report lists it under its name: the function's
+    docstring, without the name where the docstring opens with it ("Wall peak: ...")."""
+    text = docstring(function)
+    head, _, rest = text.partition(": ")
+    return rest if head.lower() == name.lower() and rest else text
 
 
 def figure(path: Path, out: Path, results=None) -> dict:
@@ -117,7 +133,7 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
     return {
         "claims": rows, "comparisons": comparisons, "tolerance": compare.PEAK_TOLERANCE,
         "perturbation": compare.PERTURBATION, "departure": compare.DEPARTURE,
-        "methods": [{"name": n, "text": docstring(m)} for n, m in METHODS],
+        "methods": [{"name": n, "text": method_text(n, m)} for n, m in METHODS],
         "figures": [figure(f, out, results) for f in figures],
         "not_evaluated": claims.not_evaluated(set(scenes)), "scenes": scenes,
         "dissipation": dissipation,

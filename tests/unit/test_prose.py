@@ -394,3 +394,13 @@ def test_the_gravity_table_shows_each_change_on_its_side_of_the_weak_edge(sectio
 def test_the_steel_speed_table_names_the_value_its_verdicts_are_against(section):
     _, text = section
     assert "claim's verdict (against the paper's experimental 357 m/s)" in text
+
+
+def test_the_methods_the_report_quotes_name_no_bare_constant_and_no_heading_twice():
+    from analysis.report.document import METHODS, method_text
+    for name, function in METHODS:
+        text = method_text(name, function)
+        valued = re.sub(r"\b[A-Z][A-Z0-9_]{2,} \([^)]*\)", "", text)  # NAME (value): filled
+        bare = [w for w in re.findall(r"\b[A-Z][A-Z0-9_]{3,}\b", valued) if w not in ACRONYMS]
+        assert not bare, (name, bare)  # (a docstring may say NaN: it is a value there)
+        assert not text.lower().startswith(name.lower() + ":"), name
