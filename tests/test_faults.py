@@ -63,9 +63,9 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no staging folder left behind
 
 
-@pytest.mark.lammps
-def test_killing_simulate_ends_lammps_too(tmp_path, start):
-    proc = start(tmp_path / "out", "--engine", "lammps", "--duration", "0.5",  # 5e7 steps
+def _long_lammps_run(start, out):
+    """A started long LAMMPS simulate, and its lmp processes once they run."""
+    proc = start(out, "--engine", "lammps", "--duration", "0.5",  # 5e7 steps
                  "--max-output-gb", "8")  # 4.6 GB estimated (dumps): allowed, lmp is killed first
     deadline = time.time() + 30
     lmp = []
@@ -74,8 +74,28 @@ def test_killing_simulate_ends_lammps_too(tmp_path, start):
                if "lmp" in c.name()]
         time.sleep(0.2)
     assert lmp, "lmp never started"
+    return proc, lmp
+
+
+@pytest.mark.lammps
+def test_killing_simulate_ends_lammps_too(tmp_path, start):
+    proc, lmp = _long_lammps_run(start, tmp_path / "out")
     proc.send_signal(signal.SIGTERM)
     proc.wait(15)
     gone, alive = psutil.wait_procs(lmp, timeout=10)
     assert not alive, f"lmp still running: {alive}"
     assert not (tmp_path / "out").exists() and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.lammps
+def test_sigkill_of_simulate_ends_lammps_too(tmp_path, start):
+    """No handler runs on SIGKILL: lmp ends by its parent-death signal (engines/lammps/run.py)."""
+    proc, lmp = _long_lammps_run(start, tmp_path / "out")
+    sent = time.perf_counter()
+    proc.kill()
+    proc.wait(5)
+    gone, alive = psutil.wait_procs(lmp, timeout=5)
+    # The kernel kills lmp as the driver exits (measured 0.06 s to a zombie, ~2 s until it is
+    # reaped and wait_procs sees it gone): 5 s covers a loaded machine.
+    assert not alive, f"lmp still running {time.perf_counter() - sent:.1f} s after SIGKILL: {alive}"
+    print(f"lmp gone {time.perf_counter() - sent:.3f} s after SIGKILL")
