@@ -1,5 +1,14 @@
+import os
 import sys
 
 from analysis.cli import main
 
-sys.exit(main(prog="python -m analysis"))
+status = main(prog="python -m analysis")
+if status == 130:
+    # Interrupted: main has removed the staged output and ended lmp. The interpreter's own
+    # teardown (numba's LLVM, pandas, the run's arrays) took 0.2-0.5 s more, so Ctrl-C ends
+    # the process without it.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+sys.exit(status)

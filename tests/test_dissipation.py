@@ -218,7 +218,7 @@ def test_chunks_continue_the_damped_run_exactly(monkeypatch):
     model = chain.build(scenes.load(REPO / "inputs/scenes/single_container_solitary_damped.yaml")
                         .with_run(duration=2e-4))
     whole = reference.simulate(model)
-    monkeypatch.setattr(reference, "CHUNK_STEPS", 1000)  # 100 samples of 10 steps per chunk
+    monkeypatch.setattr(reference, "CHUNK_S", 1e-9)  # one sample per chunk
     chunked = reference.simulate(model)
     np.testing.assert_array_equal(chunked.position_m, whole.position_m)  # bit for bit
     np.testing.assert_array_equal(chunked.dissipated_J, whole.dissipated_J)

@@ -55,8 +55,12 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
     proc.wait(10)
-    # The loop returns to Python every CHUNK_STEPS steps (~0.15 s): 2 s covers start-up noise.
-    assert time.perf_counter() - sent < 2.0
+    stopped = time.perf_counter() - sent
+    print(f"stopped {stopped:.3f} s after SIGINT")
+    # The loop returns to Python about every CHUNK_S (0.1 s) of wall time, the staged folder
+    # is removed and the process exits without the interpreter's teardown (__main__):
+    # measured 0.03-0.12 s; 1 s leaves the rest to a loaded 2-core machine.
+    assert stopped < 1.0
     assert proc.returncode == 130 and "interrupted" in proc.stderr.read()
     assert (out / "summary.json").read_text() == before  # the earlier complete set, unmixed
     assert json.loads(before)["steps"] == 4000  # 1e-4 s at the scene's 25 ns

@@ -16,8 +16,8 @@ contact forces are, like LAMMPS' compute pair/local at a dump, the contact law e
 the sampled state (z_n, v_n); the sampled wall force is the one that acted in the step (LAMMPS'
 fix wall/gran stores it as it applies it). Only velocity Verlet takes damping: the triple
 jump's order rests on forces of the positions alone.
-The time loop runs in a numba-compiled function (cached on disk), in chunks of
-CHUNK_STEPS steps: no Python per step.
+The time loop runs in a numba-compiled function (cached on disk), in chunks of about CHUNK_S of
+wall time: no Python per step.
 """
 
 import time
@@ -212,10 +212,18 @@ def load_kernel(model: ChainModel) -> None:
                  model.damping is not None)
 
 
-CHUNK_STEPS = 2_000_000  # steps between returns to Python (~0.15 s): Ctrl-C, checks, progress
+# Wall time between returns to Python (Ctrl-C, checks, progress): a fixed number of steps
+# took 0.1 s on 33 bodies but seconds on thousands, and Ctrl-C waits for the chunk to end.
+CHUNK_S = 0.1
 # Without the trajectory kept, a chunk holds at most this many sampled values (z, v and
 # contact forces of every body): 64 MB, whatever the chain's length.
 CHUNK_VALUES = cost.CHUNK_VALUES
+
+
+def _samples_per_chunk(per_sample_s: float, most: int) -> int:
+    """The samples in a chunk of about CHUNK_S at per_sample_s seconds each: 1 to most (a
+    sample's steps run in one call, however long)."""
+    return max(1, min(most, int(CHUNK_S / max(per_sample_s, 1e-12))))
 
 
 def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | None = None,
@@ -223,9 +231,10 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
     """Integrate the model over its scene's run with one of SUBSTEPS' integrators; samples
     every output interval.
 
-    The loop returns to Python every CHUNK_STEPS steps (so Ctrl-C stops it within a fraction
-    of a second) and calls on_chunk(trajectory, index of its first new sample): a check that
-    raises stops the run there. With keep_trajectory the trajectory is every sample so far,
+    The loop returns to Python about every CHUNK_S of wall time (so Ctrl-C stops it within a
+    fraction of a second; a chunk is at least one sample: _samples_per_chunk) and calls
+    on_chunk(trajectory, index of its first new sample): a check that raises stops the run
+    there. With keep_trajectory the trajectory is every sample so far,
     and so is the one returned. Without it, memory follows the output, not the chain's
     length times the samples: chunks of at most CHUNK_VALUES sampled values, and the
     trajectory given to on_chunk (and returned, for the last chunk) holds the initial state
@@ -233,10 +242,14 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
     run = model.scene.run
     n_samples = run.steps // run.steps_per_output + 1
     n = model.n_bodies
-    per_chunk = max(1, CHUNK_STEPS // run.steps_per_output)
-    if not keep_trajectory:
-        per_chunk = max(1, min(per_chunk, CHUNK_VALUES // (3 * n)))
-    rows = n_samples if keep_trajectory else per_chunk + 1
+    # the most samples a chunk holds: all of them, or CHUNK_VALUES' worth without the trajectory
+    most = n_samples if keep_trajectory else max(1, min(n_samples, CHUNK_VALUES // (3 * n)))
+    # the first chunk sized by the cost estimate (an upper end: shorter, not longer), the
+    # next ones by the speed measured on the last
+    per_sample_s = (cost.REFERENCE_NS_PER_BODY_STEP * 1e-9 * n * len(SUBSTEPS[integrator])
+                    * run.steps_per_output)
+    per_chunk = _samples_per_chunk(per_sample_s, most)
+    rows = n_samples if keep_trajectory else most + 1
     out_z, out_v = np.empty((rows, n)), np.empty((rows, n))
     out_fc, out_fw, out_d = np.empty((rows, n - 1)), np.empty(rows), np.empty(rows)
     wall, damping = model.wall, model.damping
@@ -271,7 +284,9 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
         start = time.perf_counter()
         _integrate(z, v, f, g, *fixed, weights, first, stop, run.steps_per_output, peak,
                    offset, out_z, out_v, out_fc, out_fw, out_d)
-        elapsed += time.perf_counter() - start
+        took = time.perf_counter() - start
+        elapsed += took
+        per_chunk = _samples_per_chunk(took / (stop - first), most)
         if keep_trajectory or first == 0:
             traj, new = held(np.arange(stop), stop - offset, elapsed), first
         else:
