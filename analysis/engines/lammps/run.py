@@ -121,8 +121,9 @@ def _dies_with(driver: int) -> Callable[[], None] | None:
     prctl = ctypes.CDLL(None, use_errno=True).prctl  # looked up before the fork
 
     def preexec() -> None:
-        if prctl(PR_SET_PDEATHSIG, signal.SIGKILL) != 0:
-            raise OSError(ctypes.get_errno(), "prctl(PR_SET_PDEATHSIG) failed")
+        # prctl fails only on a kernel without it (EINVAL): lmp then runs, ended by _end
+        # alone (an exception here would reach the user as a bare SubprocessError)
+        prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
         if os.getppid() != driver:  # the driver died before prctl: nothing would signal
             os._exit(1)
     return preexec
