@@ -3,6 +3,8 @@ that makes running pointless, exits with status 2 and one line `error: FILE: KEY
 fix: ...`, and writes nothing into --out (the slips that can still make sense to run are
 warnings: tests/unit/test_unit_slips.py)."""
 
+from pathlib import Path
+
 import pytest
 import yaml
 
@@ -215,6 +217,13 @@ def test_out_that_is_a_file(tmp_path, capsys):
     assert out.read_text() == "precious"
 
 
+def test_out_where_no_folder_can_be_made(capsys):
+    """/proc passes os.access for root, but no folder can be made in it."""
+    assert cli.main(["simulate", str(GOOD), "--out", "/proc/nope/out", "--duration", "1e-5"]) == 2
+    _one_line_error(capsys, ("/proc/nope/out: --out: cannot create folders in /proc", "fix: "))
+    assert not Path("/proc/nope").exists()
+
+
 def test_non_utf8_scene(tmp_path, capsys):
     path = tmp_path / "test_chain.yaml"
     path.write_bytes(b"name: test\xff\n")
@@ -249,7 +258,7 @@ def test_materials_outside_the_elastic_range(tmp_path, nu):
 
 
 def test_the_catalogue_has_at_least_sixty_cases():
-    assert len(SCENE_CASES) + len(CLI_CASES) + 3 + 3 + 4 >= 60
+    assert len(SCENE_CASES) + len(CLI_CASES) + 4 + 3 + 4 >= 60
 
 
 # Raise sites that a user cannot reach through the CLI, each with why (argparse's choices

@@ -79,6 +79,15 @@ def output_folder(out, key: str = "--out") -> Path:
     parent = next((p for p in (out.parent, *out.parent.parents) if p.exists()), Path("."))
     if not os.access(parent, os.W_OK | os.X_OK):
         raise InputError(out, key, f"cannot write in {parent}", "give a folder you can write in")
+    # os.access answers for the permission bits alone, and root passes them: /proc or a
+    # read-only file system says yes, then the staged folder's mkdir fails. So an empty
+    # folder is made in parent and removed, as staged_dir will make its own.
+    import tempfile
+    try:
+        os.rmdir(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.probe-"))
+    except OSError as exc:
+        raise InputError(out, key, f"cannot create folders in {parent}: {exc.strerror}",
+                         "give a folder you can write in") from None
     return out
 
 
