@@ -54,13 +54,15 @@ def _simulate(args):
     print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
                                     integrator=args.integrator, tolerance=args.tolerance,
                                     signals_only=args.signals_only, keep_dumps=args.keep_dumps,
-                                    max_output_gb=args.max_output_gb, **_run_options(args))))
+                                    max_output_gb=args.max_output_gb,
+                                    accept_inaccurate=args.accept_inaccurate,
+                                    **_run_options(args))))
 
 
 def _run_both(args):
     from analysis.measure.compare import describe_both
     summary = steps.run(args.scene, args.out, args.timestep, args.duration, args.max_hours,
-                        args.tolerance, args.max_output_gb)
+                        args.tolerance, args.max_output_gb, args.accept_inaccurate)
     print("\n".join([*describe_both(summary), f"wrote {args.out}: {paths.SUMMARY}, "
                       f"{paths.COMPARISON}, reference/, lammps/, {paths.FIGURES}/"]))
 
@@ -277,6 +279,10 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
         c.add_argument("--max-output-gb", type=float, default=runner.MAX_OUTPUT_GB,
                        metavar="GB", help="refuse a run estimated to write more, in GB "
                        "(signals, trajectory and LAMMPS' dumps)")
+        c.add_argument("--accept-inaccurate", action="store_true",
+                       help="run a timestep beyond the accurate range (a convergence study), "
+                            "with its predicted error among the summary's warnings; an "
+                            "unstable one is still refused")
 
     # the commands a user runs, in the order of their help
     both = command("run", _run_both, "run one scene in both engines (reference and LAMMPS), "

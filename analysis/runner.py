@@ -37,13 +37,16 @@ MAX_OUTPUT_GB = 1.0
 
 
 def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key="run.timestep",
-                  keep_trajectory: bool = True, max_output_gb: float = MAX_OUTPUT_GB):
+                  keep_trajectory: bool = True, max_output_gb: float = MAX_OUTPUT_GB,
+                  accept_inaccurate: bool = False):
     """The scene's model, once the output, cost and timestep guards accept it.
 
     Refused (InputError, before anything is written): a run estimated to write more than
     max_output_gb, to need more memory than the machine has free or to take more than
     max_hours (analysis.engines.cost), or a timestep beyond the accurate range of
-    analysis.model.limits."""
+    analysis.model.limits (with accept_inaccurate, beyond the stable range only: a
+    convergence study runs inaccurate timesteps on purpose, and inaccurate_warnings says by
+    how much)."""
     import psutil
 
     from analysis.engines import cost
@@ -72,12 +75,31 @@ def checked_model(scene, engine: str, max_hours: float = MAX_HOURS, timestep_key
                          "with --max-hours")
     model = chain.build(scene)  # after the estimates: a huge chain is refused before it is built
     limit = limits.accurate_timestep(model)
-    if scene.run.timestep > limit:
-        _refuse_timestep(model, limit, timestep_key)
+    if scene.run.timestep > limit and not (
+            accept_inaccurate and scene.run.timestep <= limits.stable_timestep(model)):
+        _refuse_timestep(model, limit, timestep_key, accept_inaccurate)
     return model
 
 
-def _refuse_timestep(model, limit: float, key: str) -> None:
+def inaccurate_warnings(model) -> list[str]:
+    """A warning, with the wall peak's error the accuracy study's error model predicts, when
+    the timestep is beyond the accurate range (only --accept-inaccurate lets such a run
+    through checked_model); none within it."""
+    from analysis.measure import auto_timestep
+    from analysis.model import limits
+    dt, limit = model.scene.run.timestep, limits.accurate_timestep(model)
+    if dt <= limit:
+        return []
+    predicted = auto_timestep.timestep_error(model)["predicted_wall_peak_rel_error"]
+    error = ("no wall peak to predict an error for" if predicted is None else
+             f"the accuracy study's error model predicts a wall-peak relative error of "
+             f"{predicted:.2g}")
+    return [f"timestep {dt:g} s is outside the accurate range (accurate up to {limit:.3g} s), "
+            f"run as --accept-inaccurate asks: {error} (a chaotic scene amplifies it past its "
+            "predictability horizon)"]
+
+
+def _refuse_timestep(model, limit: float, key: str, accept_inaccurate: bool = False) -> None:
     """Refuse (InputError) a timestep beyond the accurate limit (s). The advice never contradicts
     the settings: the timestep it names is within the limit and divides run.output_interval
     (scenes.short_timestep), and when the timestep would be accurate but for masses off their
@@ -92,6 +114,10 @@ def _refuse_timestep(model, limit: float, key: str) -> None:
     problem = (f"timestep {dt:g} s is {what} for this scene (stable up to {stable:.3g} s at its "
                f"largest force, accurate up to {limit:.3g} s)")
     advice = f"use --timestep {scenes.short_timestep(scene.run.output_interval, limit)!r} or smaller"
+    if dt <= stable:  # inaccurate: a convergence study may mean it
+        advice += ", or run it anyway with --accept-inaccurate"
+    elif accept_inaccurate:
+        advice += " (--accept-inaccurate runs an inaccurate timestep, not an unstable one)"
     slips = plausibility.mass_slips(scene)
     if slips and dt <= limits.accurate_timestep(
             chain.build(plausibility.with_plausible_masses(scene))):
@@ -215,6 +241,7 @@ def warnings_of(model, overlap: tuple[float, str], horizon: float | None, peak_t
     from analysis.model import limits
     from analysis.setup import plausibility
     found = [] if verified else limits.timestep_warnings(model)
+    found += inaccurate_warnings(model)
     found += plausibility.warnings(model.scene)  # unit slips that can still make sense to run
     found += arrival_warnings(model)
     found += health.overlap_warnings(overlap)
@@ -296,12 +323,12 @@ def lammps_in_scratch(model):
 def prepare(scene, engine: str = "reference", timestep=None, duration=None,
             max_hours: float = MAX_HOURS, integrator: str = "verlet",
             tolerance: float | None = None, signals_only: bool = False,
-            max_output_gb: float = MAX_OUTPUT_GB):
+            max_output_gb: float = MAX_OUTPUT_GB, accept_inaccurate: bool = False):
     """The checked model of a scene (a file's path or a Scene) for a run, and what the
     summary records of the timestep's choice: every guard refuses it here, before anything
-    runs or is written (InputError). timestep AUTO picks the largest timestep the accuracy
-    study's error model predicts to give the wall peak within tolerance (relative), checked
-    on the scene (auto_scene)."""
+    runs or is written (InputError; accept_inaccurate: checked_model's). timestep AUTO picks
+    the largest timestep the accuracy study's error model predicts to give the wall peak
+    within tolerance (relative), checked on the scene (auto_scene)."""
     from analysis.errors import InputError
     auto = timestep == AUTO
     key = "--timestep" if timestep is not None else "run.timestep"
@@ -322,7 +349,8 @@ def prepare(scene, engine: str = "reference", timestep=None, duration=None,
         scene, chosen = auto_scene(scene, TOLERANCE if tolerance is None else tolerance,
                                    integrator, max_hours, max_output_gb)
     return checked_model(scene, engine, max_hours, key, keep_trajectory=not signals_only,
-                         max_output_gb=max_output_gb), chosen
+                         max_output_gb=max_output_gb,
+                         accept_inaccurate=accept_inaccurate), chosen
 
 
 def run(model, engine: str = "reference", workdir=None, chosen: dict | None = None,
@@ -386,15 +414,18 @@ def _checked_run(model, traj, table, overlap, horizon: float, chosen: dict,
 
 
 def prepare_both(scene, timestep=None, duration=None, max_hours: float = MAX_HOURS,
-                 tolerance: float | None = None, max_output_gb: float = MAX_OUTPUT_GB):
+                 tolerance: float | None = None, max_output_gb: float = MAX_OUTPUT_GB,
+                 accept_inaccurate: bool = False):
     """The checked model of a scene for a run in both engines (velocity Verlet, LAMMPS'
     integrator), and what the summary records of the timestep's choice: prepare's guards for
     the reference, then LAMMPS' own cost and memory guards at the timestep chosen, so either
     refusal comes before anything runs."""
     model, chosen = prepare(scene, "reference", timestep, duration, max_hours,
-                            tolerance=tolerance, max_output_gb=max_output_gb)
+                            tolerance=tolerance, max_output_gb=max_output_gb,
+                            accept_inaccurate=accept_inaccurate)
     # the timestep passed the guard above
-    prepare(model.scene, "lammps", max_hours=max_hours, max_output_gb=max_output_gb)
+    prepare(model.scene, "lammps", max_hours=max_hours, max_output_gb=max_output_gb,
+            accept_inaccurate=accept_inaccurate)
     return model, chosen
 
 
@@ -431,8 +462,9 @@ def both_summary(reference, lammps, comparison: dict, chosen: dict | None = None
 def simulate(scene, engine: str = "reference", workdir=None, timestep=None, duration=None,
              max_hours: float = MAX_HOURS, integrator: str = "verlet",
              tolerance: float | None = None, signals_only: bool = False,
-             keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB):
+             keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB,
+             accept_inaccurate: bool = False):
     """One scene (a file's path or a Scene) in one engine, checked: prepare, then run."""
     model, chosen = prepare(scene, engine, timestep, duration, max_hours, integrator,
-                            tolerance, signals_only, max_output_gb)
+                            tolerance, signals_only, max_output_gb, accept_inaccurate)
     return run(model, engine, workdir, chosen, integrator, signals_only, keep_dumps)

@@ -94,7 +94,8 @@ def output_folder(out, key: str = "--out") -> Path:
 def simulate(scene_path, engine: str, out, timestep=None, duration=None,
              max_hours: float = MAX_HOURS, integrator: str = "verlet",
              tolerance: float | None = None, signals_only: bool = False,
-             keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB) -> dict:
+             keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB,
+             accept_inaccurate: bool = False) -> dict:
     """Simulate the scene (analysis.runner.simulate); write out/trajectory.npz (not with
     signals_only), out/signals.csv and out/summary.json (and, for LAMMPS, its input, data and
     log in out/run/, and its dumps with keep_dumps). All files are written into a folder
@@ -103,7 +104,8 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
     from analysis.files import staged_dir
     # the provenance names the scene by its absolute path: plot finds it from any folder
     model, chosen = runner.prepare(Path(scene_path).absolute(), engine, timestep, duration,
-                                   max_hours, integrator, tolerance, signals_only, max_output_gb)
+                                   max_hours, integrator, tolerance, signals_only, max_output_gb,
+                                   accept_inaccurate)
     with staged_dir(output_folder(out)) as tmp:
         run = runner.run(model, engine, tmp / "run", chosen, integrator, signals_only,
                          keep_dumps)
@@ -123,7 +125,8 @@ def write_simulated(run, folder) -> dict:
 
 
 def run(scene_path, out, timestep=None, duration=None, max_hours: float = MAX_HOURS,
-        tolerance: float | None = None, max_output_gb: float = runner.MAX_OUTPUT_GB) -> dict:
+        tolerance: float | None = None, max_output_gb: float = runner.MAX_OUTPUT_GB,
+        accept_inaccurate: bool = False) -> dict:
     """One scene in both engines (analysis.runner.prepare_both, run_both: simulate's guards,
     both refused before either runs) into the folder out: reference/ and lammps/ as simulate
     writes a run folder, comparison.json (analysis.measure.compare, as compare writes it),
@@ -133,7 +136,8 @@ def run(scene_path, out, timestep=None, duration=None, max_hours: float = MAX_HO
     from analysis.files import staged_dir
     from analysis.measure import compare as engines
     model, chosen = runner.prepare_both(Path(scene_path).absolute(), timestep, duration,
-                                        max_hours, tolerance, max_output_gb)  # as simulate's
+                                        max_hours, tolerance, max_output_gb,
+                                        accept_inaccurate)  # as simulate's
     with staged_dir(output_folder(out)) as tmp:
         reference, lammps, twin = runner.run_both(
             model, paths.engine_in(tmp, "lammps") / "run", chosen)
