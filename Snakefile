@@ -13,7 +13,7 @@ from pathlib import Path
 
 from analysis import paths
 from analysis.errors import InputError
-from analysis.setup.scenes import figure_scenes
+from analysis.setup.scenes import figure_scenes, load as load_scene
 from analysis.setup.schema import load_validated, validate
 from analysis.studies.design import space as design
 from analysis.studies.disagreements import study_scenes
@@ -92,6 +92,18 @@ try:
                                   for l in DESIGN["loadings"].values()),
                                 *(str(paths.scene_file(s, "inputs/scenes"))
                                   for s in DESIGN["yardsticks"].values())})
+    # A selected scene whose file is refused (a bad value, an unknown figure) is named and
+    # left out, as a bad file name is: the other scenes still run (with --keep-going, also
+    # past the studies and the report that need it, which fail on its one line).
+    GOOD_SCENES = []
+    for s in SCENES:
+        try:
+            load_scene(paths.scene_file(s, "inputs/scenes"))
+        except InputError as error:
+            print(f"error: {error}; this scene is not run", file=sys.stderr)
+        else:
+            GOOD_SCENES.append(s)
+    SCENES = GOOD_SCENES
     # Each figure across scenes -> the selected scenes whose files list it (their figures key).
     FIGURE_SCENES = figure_scenes(paths.scene_file(s, "inputs/scenes") for s in SCENES)
 except InputError as error:

@@ -74,7 +74,7 @@ def test_slurm_profile_dry_run():
 def _workspace(tmp_path, pipeline_config, scenes):
     """A pipeline workspace with its own copy of the code (so a test may touch it) and its
     own inputs; commands run with PYTHONPATH on it."""
-    for name in ("analysis", "templates", "benchmarks"):
+    for name in ("analysis", "templates", "benchmarks", "rules"):  # rules/: the Snakefile includes them
         shutil.copytree(REPO / name, tmp_path / name,
                         ignore=shutil.ignore_patterns("__pycache__"))
     (tmp_path / "envs").symlink_to(REPO / "envs")
@@ -185,13 +185,31 @@ def test_bad_pipeline_config_is_a_clear_error(tmp_path, config, words):
     assert not (work / "results").exists()
 
 
-def test_a_scene_with_an_unknown_figure_stops_the_plan_with_one_line(tmp_path):
-    work = _workspace(tmp_path, {"scenes": "all"}, {"tiny": {**TINY, "figures": ["wall_force"]}})
-    result = snakemake("-n", cwd=work, env={"PYTHONPATH": str(work)})
-    assert result.returncode != 0
-    assert ("error: inputs/scenes/tiny.yaml: figures[0]: 'wall_force' is not one of"
-            in result.stdout + result.stderr)
+def test_a_scene_with_an_unknown_figure_is_named_in_one_line_and_left_out(tmp_path):
+    work = _workspace(tmp_path, {"scenes": "all"},
+                      {"tiny": TINY, "bad": {**TINY, "name": "bad", "figures": ["wall_force"]}})
+    result = snakemake("-n", "--quiet", "rules", cwd=work, env={"PYTHONPATH": str(work)})
+    assert result.returncode == 0, result.stderr
+    out = result.stdout + result.stderr
+    assert ("error: inputs/scenes/bad.yaml: figures[0]: 'wall_force' is not one of" in out
+            and out.count("; this scene is not run") == 1)
+    assert _job_count(out, "reference_run") == 1  # tiny's
     assert not (work / "results").exists()
+
+
+def test_a_scene_file_with_a_bad_value_is_named_and_the_others_still_plan(tmp_path):
+    """With --keep-going the other scenes' runs complete: the Snakefile leaves the bad scene
+    out of SCENES instead of stopping at parse time."""
+    bad = {**TINY, "name": "bad", "chain": [{**TINY["chain"][0], "mass": -1}, *TINY["chain"][1:]]}
+    work = _workspace(tmp_path, {"scenes": "all"}, {"tiny": TINY, "bad": bad})
+    result = snakemake("-n", "--keep-going", "--quiet", "rules", cwd=work,
+                       env={"PYTHONPATH": str(work)})
+    assert result.returncode == 0, result.stderr
+    out = result.stdout + result.stderr
+    [line] = [ln for ln in out.splitlines() if ln.startswith("error: ")]
+    assert line.startswith("error: inputs/scenes/bad.yaml: chain[0].mass: ") and "; fix: " in line
+    assert line.endswith("; this scene is not run"), line
+    assert _job_count(out, "reference_run") == 1 and _job_count(out, "lammps_run") == 1  # tiny
 
 
 def test_a_scene_joins_a_figure_across_scenes_by_its_own_figures_key(tmp_path):
