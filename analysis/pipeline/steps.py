@@ -79,13 +79,23 @@ def output_folder(out, key: str = "--out") -> Path:
     parent = next((p for p in (out.parent, *out.parent.parents) if p.exists()), Path("."))
     if not os.access(parent, os.W_OK | os.X_OK):
         raise InputError(out, key, f"cannot write in {parent}", "give a folder you can write in")
+    # os.access answers for the permission bits alone, and root passes them: /proc or a
+    # read-only file system says yes, then the staged folder's mkdir fails. So an empty
+    # folder is made in parent and removed, as staged_dir will make its own.
+    import tempfile
+    try:
+        os.rmdir(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.probe-"))
+    except OSError as exc:
+        raise InputError(out, key, f"cannot create folders in {parent}: {exc.strerror}",
+                         "give a folder you can write in") from None
     return out
 
 
 def simulate(scene_path, engine: str, out, timestep=None, duration=None,
              max_hours: float = MAX_HOURS, integrator: str = "verlet",
              tolerance: float | None = None, signals_only: bool = False,
-             keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB) -> dict:
+             keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB,
+             accept_inaccurate: bool = False) -> dict:
     """Simulate the scene (analysis.runner.simulate); write out/trajectory.npz (not with
     signals_only), out/signals.csv and out/summary.json (and, for LAMMPS, its input, data and
     log in out/run/, and its dumps with keep_dumps). All files are written into a folder
@@ -94,7 +104,8 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
     from analysis.files import staged_dir
     # the provenance names the scene by its absolute path: plot finds it from any folder
     model, chosen = runner.prepare(Path(scene_path).absolute(), engine, timestep, duration,
-                                   max_hours, integrator, tolerance, signals_only, max_output_gb)
+                                   max_hours, integrator, tolerance, signals_only, max_output_gb,
+                                   accept_inaccurate)
     with staged_dir(output_folder(out)) as tmp:
         run = runner.run(model, engine, tmp / "run", chosen, integrator, signals_only,
                          keep_dumps)
@@ -114,7 +125,8 @@ def write_simulated(run, folder) -> dict:
 
 
 def run(scene_path, out, timestep=None, duration=None, max_hours: float = MAX_HOURS,
-        tolerance: float | None = None, max_output_gb: float = runner.MAX_OUTPUT_GB) -> dict:
+        tolerance: float | None = None, max_output_gb: float = runner.MAX_OUTPUT_GB,
+        accept_inaccurate: bool = False) -> dict:
     """One scene in both engines (analysis.runner.prepare_both, run_both: simulate's guards,
     both refused before either runs) into the folder out: reference/ and lammps/ as simulate
     writes a run folder, comparison.json (analysis.measure.compare, as compare writes it),
@@ -124,7 +136,8 @@ def run(scene_path, out, timestep=None, duration=None, max_hours: float = MAX_HO
     from analysis.files import staged_dir
     from analysis.measure import compare as engines
     model, chosen = runner.prepare_both(Path(scene_path).absolute(), timestep, duration,
-                                        max_hours, tolerance, max_output_gb)  # as simulate's
+                                        max_hours, tolerance, max_output_gb,
+                                        accept_inaccurate)  # as simulate's
     with staged_dir(output_folder(out)) as tmp:
         reference, lammps, twin = runner.run_both(
             model, paths.engine_in(tmp, "lammps") / "run", chosen)
