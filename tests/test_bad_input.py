@@ -269,6 +269,7 @@ def test_the_catalogue_has_at_least_sixty_cases():
 INTERNAL_RAISES = {("analysis/__init__.py", "AttributeError"),
                    ("analysis/runner.py", "ValueError"),
                    ("analysis/plots/captions.py", "ValueError"),
+                   ("analysis/paper/claims.py", "ValueError"),  # a claim pointing at a paper value it lacks
                    ("analysis/pipeline/dependencies.py", "KeyError"),
                    ("analysis/setup/schema.py", "DuplicateKey"),
                    ("analysis/measure/compare.py", "ValueError"),
