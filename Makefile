@@ -1,6 +1,7 @@
 # The two commands of the README, and the environment they share.
 #   make reproduce   set up .venv/ and run the full reproduction pipeline
-#   make test        set up .venv/ and run the test suite
+#   make test        set up .venv/ and run the test suite: tests/unit/, then tests/integration/
+#   make test-fast   the unit tier only (tests/unit/: no LAMMPS, no Snakemake; under a minute)
 #   make test-slurm  the SLURM tier: start a one-node SLURM here (root), run it, stop it
 PYTHON ?= python3.11
 VENV   := .venv
@@ -8,7 +9,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= 2
 
-.PHONY: reproduce test test-slurm benchmark lint clean
+.PHONY: reproduce test test-fast test-slurm benchmark lint clean
 
 $(STAMP): envs/requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -25,6 +26,9 @@ results/report.html: results/report.md
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest tests/unit
 
 # pytest -m slurm through profiles/slurm + profiles/slurm-local on scripts/slurm-local.sh's
 # cluster (installs slurm-wlm and munge if missing); the cluster is stopped whatever the result

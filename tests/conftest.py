@@ -1,12 +1,16 @@
-"""Fixtures: scenes written as real YAML files and read by the real loader."""
+"""Fixtures of both tiers: scenes written as real YAML files and read by the real loader, and
+the tiny design search run by the pipeline's steps."""
 
 import itertools
+import json
 
 import pytest
 
 from analysis.model import chain
+from analysis.pipeline import steps
 from analysis.setup import scenes
-from tests.helpers import scene_data, write_scene
+from analysis.studies.design import space as design
+from tests.helpers import scene_data, write_scene, write_study
 
 
 @pytest.fixture
@@ -25,3 +29,19 @@ def make_scene(tmp_path):
 @pytest.fixture
 def make_model(make_scene):
     return lambda **changes: chain.build(make_scene(**changes))
+
+
+@pytest.fixture(scope="session")
+def tiny_design(tmp_path_factory):
+    """The tiny study (tests.helpers.TINY_DESIGN): its jobs, merged and written by the
+pipeline's steps (no Snakemake), as (config, search, out folder, the jobs' parts)."""
+    folder = tmp_path_factory.mktemp("design")
+    path = write_study(folder)
+    config = design.load_config(path)
+    parts = []
+    for loading, jobs in design.jobs(config).items():
+        for job in jobs:
+            parts.append(folder / "parts" / f"{loading}_{job}.json")
+            steps.design_job(path, loading, job, parts[-1])
+    search = steps.design_rank(path, parts, folder / "out")
+    return config, search, folder / "out", [json.loads(p.read_text()) for p in parts]

@@ -1,5 +1,6 @@
 """Shared test helpers: small scenes written as real YAML files and read by the real loader,
-closed-form two-sphere collisions, and the command line and Snakemake as subprocesses."""
+closed-form two-sphere collisions, the command line and Snakemake as subprocesses, and a tiny
+design study."""
 
 import copy
 import math
@@ -83,3 +84,31 @@ def snakemake(*args, cwd=REPO, env=None, timeout=None):
            "PYTHONPATH": str(REPO), **(env or {})}
     return subprocess.run([str(BIN / "snakemake"), *args], cwd=cwd, env=env,
                           capture_output=True, text=True, timeout=timeout)
+
+
+# A tiny study: 6 steel + 3 PTFE, a 1 ms window (the wave reaches the wall of 9 beads in
+# ~0.2 ms), few annealing steps, a 4-realisation shock: seconds, not minutes.
+TINY_DESIGN = {
+    "inventory": [{"material": "steel316", "count": 6}, {"material": "ptfe", "count": 3}],
+    "objective": "wall_peak", "steel_on_the_wall": True, "best": 5,
+    "timestep_tolerance": 1.0e-6,
+    "yardsticks": {"double_container": "double_container_solitary",
+                   "uniform_steel": "uniform_steel_solitary"},
+    "loadings": {
+        "solitary": {"base_scene": "double_container_solitary",
+                     "window": {"stop_time": 1.0e-3},
+                     "exhaustive": {"max_blocks": 4, "batch": 7},
+                     "annealing": {"starts": 3, "iterations": 8, "seed": 5,
+                                   "temperature": {"initial": 0.2, "final": 0.01}}},
+        "shock": {"base_scene": "double_container_shock", "window": {"stop_time": 5.0e-4},
+                  "ensemble": {"realisations": 4, "lammps_realisations": 2,
+                               "statistic": "median"},
+                  "exhaustive": {"max_blocks": 3, "batch": 4},
+                  "annealing": {"starts": 2, "iterations": 4, "seed": 5,
+                                "temperature": {"initial": 0.2, "final": 0.01}}}}}
+
+
+def write_study(tmp_path, data=TINY_DESIGN, name="design.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path

@@ -2,7 +2,8 @@
 #   snakemake --profile profiles/slurm --profile profiles/slurm-local ...
 # Snakemake reads the profiles in order and a later one replaces an earlier one's keys whole
 # (not merged), so only what differs is here; default-resources must be restated in full
-# (tests/test_slurm.py checks it equals profiles/slurm's but for account and partition).
+# (tests/integration/test_slurm.py checks it equals profiles/slurm's but for account and
+# partition).
 # No account: the local cluster has none (no accounting). The plugin then warns "No SLURM
 # account given, trying to guess", fails to guess (sacct) and submits without -A. (Its
 # slurm-no-account flag is not read by the pinned plugin, 2.8.0.)

@@ -3,8 +3,6 @@ known answers, their conclusions written from the numbers, their configuration's
 the report section they fill."""
 
 import copy
-import math
-from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -12,13 +10,8 @@ import yaml
 
 from analysis import paths
 from analysis.cli import main
-from analysis.engines import reference
 from analysis.errors import InputError
-from analysis.measure import compare, observables
-from analysis.measure.runs import MemoryRuns
 from analysis.paper import claims
-from analysis.pipeline import steps
-from analysis.report import document as report
 from analysis.studies.disagreements import report as disagreements_report
 from analysis.studies.disagreements import study as disagreements
 from analysis.templating import render
@@ -220,48 +213,7 @@ def test_the_studies_start_from_their_claims_scenes():
     assert set(disagreements.STUDIES) == set(CONFIG) == set(disagreements_report.ORDER)
 
 
-# ---- the step and the report section ------------------------------------------------------
-
-class Runs(MemoryRuns):
-    """Runs in memory, their comparisons, and a results root on disk (where the studies wrote)."""
-
-    def __init__(self, root, comparisons):
-        super().__init__()
-        self.root, self.comparisons = Path(root), comparisons
-
-    def comparison(self, scene):
-        return self.comparisons[scene]
-
-
-def test_the_step_writes_every_study_and_the_report_shows_each_conclusion(tmp_path, make_model):
-    config = write_config(tmp_path, TINY)
-    results = tmp_path / "results"
-    times = steps.disagreements(config, results)
-    assert set(times) == set(disagreements.STUDIES)
-    # a report of one small scene, whose results root holds the studies
-    model = make_model(wall={"material": "steel316"})
-    traj = reference.simulate(model)
-    summary = steps.write_signals(model, traj, tmp_path / "run")
-    table = observables.signals(model, traj)
-    runs = Runs(results, {model.scene.name: compare.compare(table, table, table, summary,
-                                                            summary)})
-    runs.add(model, traj)
-    runs.add(model, replace(traj, engine="lammps"))
-    out = results / "report.md"
-    report.write(runs, [model.scene.name], [], out, results / "claims.json")
-    text = out.read_text()
-    assert "## Where the model and the paper disagree, examined" in text
-    assert text.index("## Where the model and the paper disagree") < text.index("## Figures")
-    section = disagreements_report.context(results, out)
-    for name, study in section["studies"].items():
-        assert (results / study["figure"]).stat().st_size > 1000
-        assert paths.disagreement(results, name, "pdf").is_file()
-        assert f"**Conclusion.** {study['result']['conclusion']}" in text
-        assert study["caption"] and study["caption"] in text
-        assert math.isfinite(study["result"]["wall_clock_s"])
-    # one table row per sweep point
-    assert text.count("| 0.3 |") == 1 and "2.38 (the paper's)" in text
-
+# ---- the report section (filled by the step: tests/integration/test_disagreements.py) -----
 
 def test_the_report_has_no_section_when_no_study_has_run(tmp_path):
     assert disagreements_report.context(tmp_path, tmp_path / "report.md") is None

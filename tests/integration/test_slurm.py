@@ -1,4 +1,4 @@
-"""Tier 5: the pipeline on SLURM (marker slurm, `make test-slurm`; deselected by default).
+"""The pipeline on SLURM (marker slurm, `make test-slurm`; deselected by default).
 One paper scene's runs go through the cluster profile (profiles/slurm, then profiles/slurm-local)
 on the one-node SLURM of scripts/slurm-local.sh, and must give the same numbers as a local
 `snakemake --cores 2` run of the same targets. The profile checks at the end need no SLURM."""

@@ -1,5 +1,5 @@
-"""The claims as data: verdict rules on stub values, the measures on stub runs, and claims
-measured end to end on a paper scene in both engines."""
+"""The claims as data: verdict rules on stub values and the measures on stub runs (measured
+end to end in both engines in tests/integration/test_claims.py)."""
 
 from types import SimpleNamespace
 
@@ -7,9 +7,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import api
-from analysis.measure import metrics
-from analysis.measure.runs import MemoryRuns
 from analysis.paper import claims
 from analysis.paper.claims import CLAIMS, Direction, Near
 from analysis.paths import SCENES
@@ -78,28 +75,3 @@ def test_evaluate_on_stub_runs_gives_rows_with_both_engines_and_the_chaos_note(m
 
 def test_claims_without_their_scenes_are_left_out(make_model):
     assert claims.evaluate(StubRuns({}, make_model()), set()) == []
-
-
-@pytest.mark.lammps
-def test_single_container_claims_end_to_end_in_both_engines(tmp_path):
-    """The paper's single container, run in both engines in memory (2 ms), measured by the
-    claims: the leak's contacts come from the model's sections, and equal the PTFE section's
-    interfaces counted by hand (beads 12-21: contacts 11 and 21)."""
-    runs = MemoryRuns()
-    for engine in ("reference", "lammps"):
-        run = api.simulate(SCENES / "single_container_solitary.yaml", engine=engine,
-                           workdir=tmp_path / engine)
-        runs.add(run.model, run.trajectory)
-    rows = {r["key"]: r for r in claims.evaluate(runs, {"single_container_solitary"})}
-    assert {"single_wall", "first_rebound_leak", "steel_speed"} <= rows.keys()
-    # Same model, same dt: the two engines agree to round-off (1e-9 covers 2e5 steps).
-    for row in rows.values():
-        np.testing.assert_allclose(row["values"]["lammps"], row["values"]["reference"], rtol=1e-9)
-    assert rows["single_wall"]["verdict"].startswith("agrees")
-    soft = next(s for s in run.model.sections if s.material == "ptfe")
-    assert (soft.contact_above, soft.contact_below) == (11, 21)
-    forces = run.trajectory.contact_force_N
-    by_hand = metrics.first_rebound_leak(run.time, run.column("energy_ptfe_1_J"),
-                                         run.column("energy_steel316_2_J"), forces[:, 11],
-                                         forces[:, 21])
-    assert rows["first_rebound_leak"]["values"]["lammps"][0] == pytest.approx(by_hand, rel=1e-9)

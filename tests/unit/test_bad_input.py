@@ -1,4 +1,4 @@
-"""Tier 5: the bad-input catalogue. Every malformed scene or command line exits with status 2
+"""The bad-input catalogue. Every malformed scene or command line exits with status 2
 and one line `error: FILE: KEY: problem; fix: ...`, and writes nothing into --out."""
 
 import pytest

@@ -1,4 +1,4 @@
-"""Tier 1: two-sphere Hertz collisions in the reference integrator against closed forms.
+"""Two-sphere Hertz collisions in the reference integrator against closed forms.
 
 The analytic values (tests.helpers.analytic) are computed from the paper's E and nu,
 independently of analysis.model, so a wrongly mixed cross modulus fails the test."""

@@ -1,4 +1,4 @@
-"""Tier 2: energy conservation of the undamped chain and the solitary-wave speed."""
+"""Energy conservation of the undamped chain and the solitary-wave speed."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Tier 5: faults. An interrupted or killed run leaves --out as it was (the earlier complete
+"""Faults. An interrupted or killed run leaves --out as it was (the earlier complete
 set), stops within a second, and leaves no LAMMPS process behind."""
 
 import json

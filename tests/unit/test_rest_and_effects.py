@@ -1,4 +1,4 @@
-"""Tier 1: a column at rest stays at rest, free fall is exact, and effects are opt-in."""
+"""A column at rest stays at rest, free fall is exact, and effects are opt-in."""
 
 import numpy as np
 import pytest

@@ -3,18 +3,15 @@ granular-containers command, and the package it installs finds its data from any
 
 import configparser
 import os
-import re
 import subprocess
 import sys
-import tomllib
 import zipfile
 
 import pytest
 
-from analysis import paths, provenance
+from analysis import paths
 from analysis.paths import REPO
-
-PYPROJECT = tomllib.loads((REPO / "pyproject.toml").read_text())
+from tests.unit.test_package import PYPROJECT
 
 
 @pytest.fixture(scope="module")
@@ -94,30 +91,3 @@ def test_the_installed_package_finds_its_data_from_another_folder(wheel, tmp_pat
     cli("render", package / "inputs/scenes/double_container_solitary.yaml", "--out", "work")
     # the rendered input opens with a comment naming its template and scene (DESIGN, 7)
     assert "double_container_solitary" in (elsewhere / "work/in.lammps").read_text().split("\n")[0]
-
-
-def test_a_missing_inputs_folder_is_one_line_naming_the_variable(tmp_path):
-    env = {**os.environ, paths.INPUTS_VARIABLE: str(tmp_path / "nowhere")}
-    done = subprocess.run([sys.executable, "-m", "analysis", "simulate",
-                           paths.scene_file("double_container_solitary"), "--out", tmp_path / "o"],
-                          cwd=REPO, env=env, capture_output=True, text=True)
-    assert done.returncode == 2
-    assert re.fullmatch(rf"error: .*nowhere: {paths.INPUTS_VARIABLE}: .*; fix: .*\n", done.stderr)
-    assert not (tmp_path / "o").exists()
-
-
-def test_every_declared_dependency_is_pinned_in_the_requirements():
-    pinned = {re.split(r"[=<>\[ ]", line)[0].lower().replace("_", "-")
-              for line in (REPO / "envs/requirements.txt").read_text().splitlines()
-              if line and not line.startswith("#")}
-    declared = {re.split(r"[=<>\[ ]", d)[0].lower().replace("_", "-")
-                for d in PYPROJECT["project"]["dependencies"]
-                + PYPROJECT["build-system"]["requires"]}
-    assert declared - pinned == set()  # pins only: the versions tested together
-
-
-def test_the_version_is_stated_once():
-    """pyproject.toml holds it; the code reads it, CITATION.cff must agree."""
-    version = PYPROJECT["project"]["version"]
-    assert provenance.package_version() == version
-    assert re.search(r"^version: (\S+)$", (REPO / "CITATION.cff").read_text(), re.M)[1] == version

@@ -3,7 +3,6 @@ closed form's and its jobs split it exactly, every candidate keeps steel on the 
 written scene re-runs to the search's values, an ensemble loading judges common draws, the
 annealing is reproducible, and a bad study file is one line naming the file and the key."""
 
-import json
 import math
 import subprocess
 import sys
@@ -16,51 +15,10 @@ from analysis import paths
 from analysis.engines import reference
 from analysis.errors import InputError
 from analysis.measure import observables
-from analysis.pipeline import steps
 from analysis.setup import scenes
 from analysis.studies.design import search as design_search
 from analysis.studies.design import space as design
-
-# A tiny study: 6 steel + 3 PTFE, a 1 ms window (the wave reaches the wall of 9 beads in
-# ~0.2 ms), few annealing steps, a 4-realisation shock: seconds, not minutes.
-TINY = {"inventory": [{"material": "steel316", "count": 6}, {"material": "ptfe", "count": 3}],
-        "objective": "wall_peak", "steel_on_the_wall": True, "best": 5,
-        "timestep_tolerance": 1.0e-6,
-        "yardsticks": {"double_container": "double_container_solitary",
-                       "uniform_steel": "uniform_steel_solitary"},
-        "loadings": {
-            "solitary": {"base_scene": "double_container_solitary",
-                         "window": {"stop_time": 1.0e-3},
-                         "exhaustive": {"max_blocks": 4, "batch": 7},
-                         "annealing": {"starts": 3, "iterations": 8, "seed": 5,
-                                       "temperature": {"initial": 0.2, "final": 0.01}}},
-            "shock": {"base_scene": "double_container_shock", "window": {"stop_time": 5.0e-4},
-                      "ensemble": {"realisations": 4, "lammps_realisations": 2,
-                                   "statistic": "median"},
-                      "exhaustive": {"max_blocks": 3, "batch": 4},
-                      "annealing": {"starts": 2, "iterations": 4, "seed": 5,
-                                    "temperature": {"initial": 0.2, "final": 0.01}}}}}
-
-
-def write_study(tmp_path, data=TINY, name="design.yaml"):
-    path = tmp_path / name
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    return path
-
-
-@pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    """The tiny study's jobs, merged and written by the pipeline's steps (no Snakemake)."""
-    folder = tmp_path_factory.mktemp("design")
-    path = write_study(folder)
-    config = design.load_config(path)
-    parts = []
-    for loading, jobs in design.jobs(config).items():
-        for job in jobs:
-            parts.append(folder / "parts" / f"{loading}_{job}.json")
-            steps.design_job(path, loading, job, parts[-1])
-    search = steps.design_rank(path, parts, folder / "out")
-    return config, search, folder / "out", [json.loads(p.read_text()) for p in parts]
+from tests.helpers import TINY_DESIGN, write_study
 
 
 def brute_force(n_stiff, n_soft, max_blocks, wall):
@@ -94,8 +52,8 @@ def test_the_default_space_is_the_one_the_note_states():
     assert design.count_orders(22, 10, True) == math.comb(31, 10)
 
 
-def test_the_jobs_split_the_exhaustive_space_exactly(tiny):
-    config, search, _, parts = tiny
+def test_the_jobs_split_the_exhaustive_space_exactly(tiny_design):
+    config, search, _, parts = tiny_design
     for loading, spec in config["loadings"].items():
         space = list(design.block_arrangements(6, 3, spec["exhaustive"]["max_blocks"], True))
         batches = [p for p in parts if p["loading"] == loading and p["kind"] == "exhaustive"]
@@ -105,14 +63,14 @@ def test_the_jobs_split_the_exhaustive_space_exactly(tiny):
         assert search["loadings"][loading]["space"]["exhaustive"]["candidates"] == len(space)
 
 
-def test_a_merge_refuses_a_missing_job(tiny):
-    config, _, _, parts = tiny
+def test_a_merge_refuses_a_missing_job(tiny_design):
+    config, _, _, parts = tiny_design
     with pytest.raises(InputError, match="000 missing"):
         design_search.merge(config, "solitary", [p for p in parts if p["job"] != "000"])
 
 
-def test_steel_is_on_the_wall_in_every_candidate(tiny):
-    config, search, _, parts = tiny
+def test_steel_is_on_the_wall_in_every_candidate(tiny_design):
+    config, search, _, parts = tiny_design
     assert all(o[-1] == "S" for p in parts for o in p["candidates"])
     for merged in search["loadings"].values():
         assert all(b["order"][-1] == "S" for b in merged["ranking"])
@@ -125,8 +83,8 @@ def test_steel_is_on_the_wall_in_every_candidate(tiny):
         assert order[-1] == "S" and order.count("P") == 3
 
 
-def test_the_written_scenes_load_and_rerun_to_the_search_values(tiny):
-    config, search, out, _ = tiny
+def test_the_written_scenes_load_and_rerun_to_the_search_values(tiny_design):
+    config, search, out, _ = tiny_design
     for loading, merged in search["loadings"].items():
         assert len(merged["ranking"]) == 5
         for row in merged["ranking"]:
@@ -147,8 +105,8 @@ def test_the_written_scenes_load_and_rerun_to_the_search_values(tiny):
             assert (out / "scenes" / f"{design.scene_name(loading, label)}.yaml").is_file()
 
 
-def test_an_ensemble_loading_judges_the_median_of_the_same_draws(tiny):
-    config, search, _, parts = tiny
+def test_an_ensemble_loading_judges_the_median_of_the_same_draws(tiny_design):
+    config, search, _, parts = tiny_design
     values = {o: v for p in parts if p["loading"] == "shock" for o, v in p["candidates"].items()}
     first, second = list(values)[:2]
     for v in (values[first], values[second]):
@@ -159,19 +117,8 @@ def test_an_ensemble_loading_judges_the_median_of_the_same_draws(tiny):
     assert speeds[0] == speeds[1] and len(set(speeds[0])) == 4
 
 
-def test_the_written_scene_runs_through_the_command_line(tiny, tmp_path):
-    _, search, out, _ = tiny
-    path = out / "scenes" / "design_solitary_01.yaml"
-    done = subprocess.run([sys.executable, "-m", "analysis", "simulate", str(path), "--out",
-                           str(tmp_path / "run")], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
-    assert summary["timestep_s"] == search["loadings"]["solitary"]["scenes"][
-        "design_solitary_01"]["timestep"]["used_timestep_s"]
-
-
-def test_the_annealing_with_a_fixed_seed_is_reproducible(tiny):
-    config, search, _, _ = tiny
+def test_the_annealing_with_a_fixed_seed_is_reproducible(tiny_design):
+    config, search, _, _ = tiny_design
     for start in search["loadings"]["solitary"]["annealing"]["starts_best"]:
         again = design_search.anneal(config, "solitary", start["start"],
                                      design_search.Evaluator(config, "solitary", threads=1))
@@ -179,8 +126,8 @@ def test_the_annealing_with_a_fixed_seed_is_reproducible(tiny):
         assert again["objective"] == start["objective"]  # exact: same runs
 
 
-def test_the_ranking_beats_or_matches_every_evaluated_candidate(tiny):
-    _, search, _, parts = tiny
+def test_the_ranking_beats_or_matches_every_evaluated_candidate(tiny_design):
+    _, search, _, parts = tiny_design
     for loading, merged in search["loadings"].items():
         peaks = [b["wall_peak_N"] for b in merged["ranking"]]
         assert peaks == sorted(peaks)
@@ -210,7 +157,7 @@ def test_the_ranking_beats_or_matches_every_evaluated_candidate(tiny):
      "loadings.shock.exhaustive.max_blocks"),
 ])
 def test_a_bad_study_key_is_one_line_naming_the_file_and_key(tmp_path, change, key):
-    data = yaml.safe_load(yaml.safe_dump(TINY))
+    data = yaml.safe_load(yaml.safe_dump(TINY_DESIGN))
     change(data)
     path = write_study(tmp_path, data)
     with pytest.raises(InputError) as error:
@@ -220,10 +167,10 @@ def test_a_bad_study_key_is_one_line_naming_the_file_and_key(tmp_path, change, k
 
 
 def test_the_cli_reports_a_bad_study_or_job_in_one_line(tmp_path):
-    data = yaml.safe_load(yaml.safe_dump(TINY))
+    data = yaml.safe_load(yaml.safe_dump(TINY_DESIGN))
     data["loadings"]["solitary"]["window"]["stop_tme"] = 1.0
     bad = write_study(tmp_path, data)
-    good = write_study(tmp_path, TINY, "good.yaml")
+    good = write_study(tmp_path, TINY_DESIGN, "good.yaml")
     for path, loading, words in ((bad, "solitary", "window"), (good, "pendulum", "--loading")):
         done = subprocess.run([sys.executable, "-m", "analysis", "design-job", "--config",
                                str(path), "--loading", loading, "--job", "000", "--out",
@@ -240,7 +187,7 @@ def test_the_cli_reports_a_bad_study_or_job_in_one_line(tmp_path):
      "no loading 'solitary' with an ensemble"),
 ])
 def test_the_other_design_commands_refuse_bad_arguments_in_one_line(tmp_path, command, words):
-    good = write_study(tmp_path, TINY, "good.yaml")
+    good = write_study(tmp_path, TINY_DESIGN, "good.yaml")
     scene = paths.scene_file("double_container_solitary")
     args = [a.format(tmp=tmp_path, scene=scene) for a in command]
     done = subprocess.run([sys.executable, "-m", "analysis", *args, "--config", str(good)],

@@ -1,0 +1,295 @@
+"""The Snakemake pipeline: the real Snakefile's plan, lint and SLURM profile; plans of small
+workspaces (bad configurations, figures across scenes, bad scene names); and one end-to-end run
+of a workspace that the last tests read: the tiny scene by the default target and the tiny
+design study by `snakemake design` in both engines, each rule's code inputs against the
+modules its step imported, a second run with nothing to do, and the plan after an edit."""
+
+import json
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+from subprocess import CompletedProcess
+
+import pytest
+import yaml
+
+from analysis.cli import RECORD_MODULES
+from analysis.paths import REPO
+from analysis.pipeline.dependencies import module_file
+from tests.helpers import TINY_DESIGN, snakemake
+
+pytestmark = pytest.mark.pipeline
+
+N_SCENES = len(list((REPO / "inputs/scenes").glob("*.yaml")))
+
+
+def _runs_planned() -> int:
+    """The scenes a full plan runs: the paper's, and the design study's written scenes when
+    its results exist (the report then has a design section, so the plan includes them)."""
+    from analysis import paths
+    from analysis.studies.design import space as design
+    if not (paths.design_dir(REPO / "results") / "design.json").is_file():
+        return N_SCENES
+    return N_SCENES + sum(map(len, design.written_names(design.load_config()).values()))
+
+
+STUDY = yaml.safe_load((REPO / "inputs/studies/accuracy.yaml").read_text())
+
+
+def _job_count(output: str, rule: str) -> int:
+    for line in output.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[0] == rule:
+            return int(parts[1])
+    raise AssertionError(f"rule {rule} not in the plan:\n{output}")
+
+
+# ---- the real Snakefile ----------------------------------------------------------------------
+
+def test_dry_run_plans_every_scene(repo_dry_run):
+    for rule in ("reference_run", "lammps_run"):  # reference_run: and its twin; lammps_run:
+        # then the comparison and the figures
+        assert _job_count(repo_dry_run, rule) == _runs_planned()
+    assert _job_count(repo_dry_run, "accuracy_scene") == len(STUDY["scenes"])
+    assert _job_count(repo_dry_run, "accuracy") == 1
+    assert _job_count(repo_dry_run, "disagreements") == 1  # one job for the four studies
+    assert _job_count(repo_dry_run, "report") == 1
+    assert _job_count(repo_dry_run, "summary_figures") == 3  # soft_energy, wall_forces, dissipation
+
+
+def test_lint_is_clean():
+    result = snakemake("--lint")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "Congratulations" in result.stdout + result.stderr
+
+
+def test_slurm_profile_dry_run():
+    result = snakemake("-n", "--forceall", "--quiet", "rules", "--profile", "profiles/slurm")
+    assert result.returncode == 0, result.stderr
+    assert _job_count(result.stdout + result.stderr, "lammps_run") == _runs_planned()
+
+
+# ---- workspaces --------------------------------------------------------------------------------
+
+def _workspace(folder: Path, pipeline_config, scenes) -> Path:
+    """A pipeline workspace with its own copy of the code (so a test may touch it) and its
+    own inputs; commands run with PYTHONPATH on it. The Snakefile comes with its rules/ (when
+    it has them). The code's __pycache__ folders come too: numba's compiled kernels and the
+    byte code hold the stamps (mtime, size) of the sources, which the copy keeps, so no step
+    compiles them again; a source a test edits is compiled anew."""
+    for name in ("analysis", "templates", "benchmarks", "rules"):
+        if (REPO / name).is_dir():
+            shutil.copytree(REPO / name, folder / name)
+    (folder / "envs").symlink_to(REPO / "envs")
+    (folder / "inputs/scenes").mkdir(parents=True)
+    shutil.copytree(REPO / "inputs/schemas", folder / "inputs/schemas")
+    shutil.copy(REPO / "inputs/materials.yaml", folder / "inputs")
+    shutil.copy(REPO / "Snakefile", folder)
+    (folder / "inputs/studies").mkdir()
+    shutil.copy(REPO / "inputs/studies/error_model.json", folder / "inputs/studies")
+    study = {**STUDY, "scenes": sorted(scenes), **TINY_STUDY}  # the given scenes only
+    (folder / "inputs/studies/accuracy.yaml").write_text(yaml.safe_dump(study))
+    ensembles = {**yaml.safe_load((REPO / "inputs/studies/ensembles.yaml").read_text()),
+                 "realisations": 4, "lammps_realisations": 2}  # seconds, not minutes
+    (folder / "inputs/studies/ensembles.yaml").write_text(yaml.safe_dump(ensembles))
+    (folder / "inputs/pipeline.yaml").write_text(yaml.safe_dump(pipeline_config))
+    for name, data in scenes.items():
+        (folder / f"inputs/scenes/{name}.yaml").write_text(yaml.safe_dump(data))
+    return folder
+
+
+TINY = {"name": "tiny", "bead_diameter": 4.76e-3,
+        "chain": [{"material": "steel316", "count": 3}, {"material": "ptfe", "count": 2},
+                  {"material": "steel316", "count": 2}],
+        "striker": {"material": "al2o3", "mass": 0.47e-3, "drop_height": 0.004},
+        "wall": {"material": "steel316"}, "gravity": 9.81,
+        "sensors": {"top": 2, "soft": 4, "bottom": 7},
+        "run": {"duration": 2.0e-4, "timestep": 1.0e-8, "output_interval": 1.0e-6}}
+
+
+# The tiny workspace's accuracy study: few timesteps and tolerances, so it runs in seconds.
+TINY_STUDY = {"timesteps": {"smallest": 1.0e-8, "largest": 1.0e-6},
+              "adaptive_tolerances": [1.0e-8],
+              "converged": {"tolerance": 1.0e-11, "richardson_timesteps": [2.0e-8, 1.0e-8]},
+              "output_intervals": {"timestep": 1.0e-8, "intervals": [1.0e-7, 1.0e-6]}}
+
+
+def _plan(work: Path, *args) -> CompletedProcess:
+    return snakemake("-n", *args, cwd=work, env={"PYTHONPATH": str(work)})
+
+
+@pytest.mark.parametrize("config,words", [({"scenes": ["nope"]}, "unknown scene(s) nope"),
+                                          ({"scenes": "all", "extra": 1}, "extra")])
+def test_bad_pipeline_config_is_a_clear_error(tmp_path, config, words):
+    work = _workspace(tmp_path, config, {"tiny": TINY})
+    result = _plan(work)
+    assert result.returncode != 0
+    assert words in result.stdout + result.stderr
+    assert not (work / "results").exists()
+
+
+def test_a_scene_with_an_unknown_figure_stops_the_plan_with_one_line(tmp_path):
+    work = _workspace(tmp_path, {"scenes": "all"}, {"tiny": {**TINY, "figures": ["wall_force"]}})
+    result = _plan(work)
+    assert result.returncode != 0
+    assert ("error: inputs/scenes/tiny.yaml: figures[0]: 'wall_force' is not one of"
+            in result.stdout + result.stderr)
+    assert not (work / "results").exists()
+
+
+@pytest.fixture(scope="module")
+def plan_beside_a_bad_name(tmp_path_factory):
+    """The plan of a workspace whose one good scene (tiny) lists the figure wall_forces in its
+    own figures key, beside a scene file whose name has a space (one Snakefile read for the
+    two tests below)."""
+    work = _workspace(tmp_path_factory.mktemp("plan"), {"scenes": "all"},
+                      {"tiny": {**TINY, "figures": ["wall_forces"]}})
+    (work / "inputs/scenes/my scene.yaml").write_text(yaml.safe_dump({**TINY, "name": "my scene"}))
+    result = _plan(work, "--quiet", "rules")
+    assert result.returncode == 0, result.stderr
+    return result.stdout + result.stderr
+
+
+def test_a_scene_joins_a_figure_across_scenes_by_its_own_figures_key(plan_beside_a_bad_name):
+    assert _job_count(plan_beside_a_bad_name, "summary_figures") == 1  # wall_forces
+
+
+def test_a_scene_file_with_a_bad_name_is_reported_and_the_others_still_plan(plan_beside_a_bad_name):
+    assert "inputs/scenes/my scene.yaml" in plan_beside_a_bad_name
+    assert "rename the file" in plan_beside_a_bad_name
+    assert _job_count(plan_beside_a_bad_name, "reference_run") == 1  # tiny still runs
+
+
+# ---- one end-to-end run, read by the tests below ----------------------------------------------
+
+# The tiny design study in fewer jobs: one exhaustive batch and one annealing start per loading
+# (tests/unit/test_design.py splits the space into batches and anneals from several starts);
+# the merge, the written scenes (its five best and two yardsticks per loading, the least the
+# schema allows), their ensembles and the verdict are the same.
+PIPELINE_DESIGN = {**TINY_DESIGN, "loadings": {
+    name: {**loading, "exhaustive": {**loading["exhaustive"], "batch": 1000},
+           "annealing": {**loading["annealing"], "starts": 1}}
+    for name, loading in TINY_DESIGN["loadings"].items()}}
+# The scenes the design study starts from (base scenes and yardsticks), and benchmarks/scale.py's.
+PAPER_SCENES = ("double_container_solitary", "double_container_shock", "uniform_steel_solitary",
+                "double_container_precompressed_solitary")
+BENCHMARK_CHAIN = "double_container_precompressed_solitary"  # its paper chain, run for 0.2 ms here
+
+
+@dataclass
+class PipelineRun:
+    work: Path  # the workspace
+    imports: Path  # each step's imported modules (RECORD_MODULES), one file per process
+    again: CompletedProcess  # both targets run once more
+    summary: list[dict]  # --detailed-summary's rows after the edit of the dump reader
+
+
+def _detailed_summary(work, env, *targets) -> list[dict]:
+    """snakemake --detailed-summary: a row per output (its rule, the input files and shell
+    command recorded when it was made, and whether the plan updates it)."""
+    summary = snakemake("--detailed-summary", *targets, cwd=work, env=env)
+    assert summary.returncode == 0, summary.stderr
+    lines = summary.stdout.strip().splitlines()
+    header = lines[0].split("\t")
+    return [dict(zip(header, line.split("\t"), strict=False)) for line in lines[1:]]
+
+
+@pytest.fixture(scope="session")
+def pipeline_run(tmp_path_factory) -> PipelineRun:
+    """The session's one pipeline run, in a workspace of the tiny scene and the tiny design
+    study: `snakemake design`, then the default target (whose report then has the design
+    section), then both once more; then the dump reader edited (an edit, not a touch: Snakemake
+    skips inputs whose mtime changed but checksum did not) and the detailed summary read."""
+    root = tmp_path_factory.mktemp("pipeline")
+    work = _workspace(root / "work", {"scenes": ["tiny"], "cost_sizes": [32],
+                                      "design_study": "inputs/studies/design.yaml"},
+                      {"tiny": TINY})
+    for name in PAPER_SCENES:
+        scene = yaml.safe_load((REPO / f"inputs/scenes/{name}.yaml").read_text())
+        if name == BENCHMARK_CHAIN:
+            scene["run"]["duration"] = 2.0e-4  # its 2 ms are 160 000 steps in each engine
+        (work / f"inputs/scenes/{name}.yaml").write_text(yaml.safe_dump(scene))
+    (work / "inputs/studies/design.yaml").write_text(yaml.safe_dump(PIPELINE_DESIGN))
+    imports = root / "imports"
+    env = {"PYTHONPATH": str(work), RECORD_MODULES: str(imports)}
+    for targets in (["design"], []):
+        done = snakemake("--cores", "2", *targets, cwd=work, env=env)
+        assert done.returncode == 0, done.stderr[-3000:]
+    again = snakemake("--cores", "2", "all", "design", cwd=work, env=env)
+    dumps = work / "analysis/engines/lammps/dumps.py"
+    dumps.write_text(dumps.read_text() + "# edited\n")
+    return PipelineRun(work, imports, again, _detailed_summary(work, env, "all", "design"))
+
+
+@pytest.mark.slow
+@pytest.mark.lammps
+def test_the_default_target_runs_the_tiny_scene_in_both_engines_and_reports_it(pipeline_run):
+    results = pipeline_run.work / "results"
+    comparison = json.loads((results / "tiny/comparison.json").read_text())
+    assert comparison["wall_peak_agrees"] and not comparison["chaotic"]
+    report = (results / "report.md").read_text()
+    assert "| tiny |" in report and "figures/forces.png" in report
+    for figure in ("forces", "space_time"):  # PNG only (figures.SCENE_FORMATS)
+        assert (results / f"tiny/figures/{figure}.png").stat().st_size > 1000
+    rows = (results / "accuracy/accuracy.csv").read_text()
+    assert rows.count("\ntiny,") >= 8  # the sweeps ran (3 methods, tolerance, intervals)
+
+
+@pytest.mark.slow
+@pytest.mark.lammps
+def test_every_module_a_step_imported_is_among_its_rules_code_inputs(pipeline_run):
+    rules = {row["rule"]: (row["shellcmd"], set(row["input-file(s)"].split(",")))
+             for row in pipeline_run.summary}
+    steps_seen = set()
+    for path in pipeline_run.imports.glob("*.json"):
+        recorded = json.loads(path.read_text())
+        step = recorded["step"]
+        steps_seen.add(step)
+        command = f"python -m analysis {step.replace('_', '-')} "
+        matching = [r for r, (shell, _) in rules.items() if shell.startswith(command)]
+        assert matching, f"no rule runs {command!r}"
+        for rule in matching:
+            inputs = rules[rule][1]
+            missing = [m for m in recorded["modules"]
+                       if str(module_file(m).relative_to(REPO)) not in inputs]
+            assert not missing, f"rule {rule} lacks code inputs {missing}"
+    assert {"reference_run", "lammps_run", "accuracy_scene", "accuracy", "report",
+            "design_job", "design_rank", "design_ensemble", "design"} <= steps_seen
+
+
+@pytest.mark.slow
+@pytest.mark.lammps
+def test_a_second_run_has_nothing_to_do(pipeline_run):
+    again = pipeline_run.again
+    assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.lammps
+def test_editing_the_dump_reader_replans_the_lammps_runs_and_what_follows_not_the_reference_runs(
+        pipeline_run):
+    planned = {row["rule"] for row in pipeline_run.summary if row["plan"] == "update pending"}
+    assert {"lammps_run", "accuracy_scene", "report"} <= planned
+    assert "reference_run" not in planned
+
+
+@pytest.mark.slow
+@pytest.mark.lammps
+def test_the_design_study_runs_through_the_pipeline_in_both_engines(pipeline_run):
+    """`snakemake design` on the tiny study: its jobs, the merge, the written scenes run by the
+    normal rules in both engines, the ensembles and the verdict."""
+    design = pipeline_run.work / "results/design"
+    record = json.loads((design / "design.json").read_text())
+    rows = (design / "ranking.csv").read_text().strip().splitlines()
+    assert len(rows) == 1 + 2 * 5  # a header, the five best of each loading
+    solitary = record["loadings"]["solitary"]
+    for r in solitary["ranking"]:
+        # the same equations at the same timestep: only round-off parts the engines up to the
+        # horizon (1e-12 on the paper's scenes; AGREE_REL is 1e-6)
+        assert r["agree"] and r["relative_difference_within_horizon"] < 1e-9
+        assert r["reference_reduction_vs_uniform_steel"] > 1.0  # PTFE beads lower the peak
+    shock = record["ensembles"]["design_shock_01"]
+    assert len(shock["reference"]["wall_peak_N"]) == 4 and len(shock["lammps"]["wall_peak_N"]) == 2
+    assert len(record["paragraph"]) >= 4
+    # the maps are drawn: this figure is 777 kB; the same 2 x 2 axes left empty are 49 kB
+    assert (design / "space_time.png").stat().st_size > 200_000

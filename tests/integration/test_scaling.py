@@ -1,0 +1,33 @@
+"""Cost and scale measured in a process of their own: the reference's measurement, and in
+LAMMPS a 10 000-bead chain fits in memory and cost.py's estimates bound what it takes (the
+chains and the log parsers: tests/unit/test_scaling.py)."""
+
+import pytest
+
+from analysis.engines import cost, scaling
+
+
+@pytest.mark.lammps
+def test_lammps_long_chain_fits_and_estimates_hold(tmp_path):
+    """10 000 beads, 200 steps, 5 dump frames: LAMMPS needs little memory now (one type per
+    body took 4.5 GB), and cost.py's estimates bound what was measured."""
+    scene = scaling.uniform_chain(10_000, steps=200, output_every=50)
+    measured = scaling.measure_lammps(scene, tmp_path, parse=True)
+    assert measured.outputs == 5 and measured.dump_bytes > 5 * 10_001 * 80  # ~100 B per atom
+    # 500 MB: measured ~130 MB (process tree); the old per-type-pair tables alone were 4.5 GB.
+    assert measured.peak_rss < 500e6
+    # The memory estimate is an upper bound within ~3x of LAMMPS' peak (it also counts
+    # reading the dumps back, which runs after LAMMPS has ended).
+    assert measured.peak_rss < cost.memory_bytes(scene, "lammps") < 3 * measured.peak_rss
+    # Time within 4x either way: the estimate is meant to be right to ~2x, and a shared
+    # 2-core machine can slow one run by another 2x.
+    took = measured.loop_s + measured.setup_s + measured.render_s + measured.parse_s
+    assert took / 4 < cost.seconds(scene, "lammps") < took * 4
+
+
+@pytest.mark.slow
+def test_reference_measurement():
+    measured = scaling.measure_reference(scaling.uniform_chain(100, steps=10_000))
+    assert (measured.engine, measured.n_bodies, measured.steps, measured.outputs) == (
+        "reference", 101, 10_000, 2)
+    assert measured.loop_s > 0 and measured.peak_rss >= measured.base_rss > 0
