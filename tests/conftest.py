@@ -1,5 +1,6 @@
-"""Fixtures of both tiers: scenes written as real YAML files and read by the real loader, and
-the tiny design search run by the pipeline's steps."""
+"""Fixtures of both tiers: scenes written as real YAML files and read by the real loader, the
+tiny design search run by the pipeline's steps, and the session's pipeline run started in the
+background."""
 
 import itertools
 import json
@@ -45,3 +46,17 @@ pipeline's steps (no Snakemake), as (config, search, out folder, the jobs' parts
             steps.design_job(path, loading, job, parts[-1])
     search = steps.design_rank(path, parts, folder / "out")
     return config, search, folder / "out", [json.loads(p.read_text()) for p in parts]
+
+
+@pytest.fixture(scope="session", autouse=True)
+def pipeline_in_background(request, tmp_path_factory):
+    """When the session holds a test that reads the pipeline run (fixture pipeline_run), that
+    run's process, started at the session's first test (tests/integration/pipeline_run.py
+    says why) and ended with the session if it is still going; None otherwise."""
+    if not any("pipeline_run" in getattr(item, "fixturenames", ()) for item in request.session.items):
+        yield None
+        return
+    from tests.integration.pipeline_run import Background
+    run = Background(tmp_path_factory.mktemp("pipeline"))
+    yield run
+    run.stop()

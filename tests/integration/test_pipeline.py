@@ -1,22 +1,21 @@
 """The Snakemake pipeline: the real Snakefile's plan, lint and SLURM profile; plans of small
-workspaces (bad configurations, figures across scenes, bad scene names); and one end-to-end run
-of a workspace that the last tests read: the tiny scene by the default target and the tiny
-design study by `snakemake design` in both engines, each rule's code inputs against the
-modules its step imported, a second run with nothing to do, and the plan after an edit."""
+workspaces (bad configurations, figures across scenes, bad scene names); and the session's one
+end-to-end run (tests/integration/pipeline_run.py), which the last tests read: the tiny scene
+by the default target and the tiny design study by `snakemake design` in both engines, each
+rule's code inputs against the modules its step imported, a second run with nothing to do,
+and the plan after an edit."""
 
 import json
-import shutil
-from dataclasses import dataclass
 from pathlib import Path
 from subprocess import CompletedProcess
 
 import pytest
 import yaml
 
-from analysis.cli import RECORD_MODULES
 from analysis.paths import REPO
 from analysis.pipeline.dependencies import module_file
-from tests.helpers import TINY_DESIGN, snakemake
+from tests.helpers import snakemake
+from tests.integration.pipeline_run import STUDY, TINY, PipelineRun, workspace
 
 pytestmark = pytest.mark.pipeline
 
@@ -31,9 +30,6 @@ def _runs_planned() -> int:
     if not (paths.design_dir(REPO / "results") / "design.json").is_file():
         return N_SCENES
     return N_SCENES + sum(map(len, design.written_names(design.load_config()).values()))
-
-
-STUDY = yaml.safe_load((REPO / "inputs/studies/accuracy.yaml").read_text())
 
 
 def _job_count(output: str, rule: str) -> int:
@@ -71,49 +67,6 @@ def test_slurm_profile_dry_run():
 
 # ---- workspaces --------------------------------------------------------------------------------
 
-def _workspace(folder: Path, pipeline_config, scenes) -> Path:
-    """A pipeline workspace with its own copy of the code (so a test may touch it) and its
-    own inputs; commands run with PYTHONPATH on it. The Snakefile comes with its rules/ (when
-    it has them). The code's __pycache__ folders come too: numba's compiled kernels and the
-    byte code hold the stamps (mtime, size) of the sources, which the copy keeps, so no step
-    compiles them again; a source a test edits is compiled anew."""
-    for name in ("analysis", "templates", "benchmarks", "rules"):
-        if (REPO / name).is_dir():
-            shutil.copytree(REPO / name, folder / name)
-    (folder / "envs").symlink_to(REPO / "envs")
-    (folder / "inputs/scenes").mkdir(parents=True)
-    shutil.copytree(REPO / "inputs/schemas", folder / "inputs/schemas")
-    shutil.copy(REPO / "inputs/materials.yaml", folder / "inputs")
-    shutil.copy(REPO / "Snakefile", folder)
-    (folder / "inputs/studies").mkdir()
-    shutil.copy(REPO / "inputs/studies/error_model.json", folder / "inputs/studies")
-    study = {**STUDY, "scenes": sorted(scenes), **TINY_STUDY}  # the given scenes only
-    (folder / "inputs/studies/accuracy.yaml").write_text(yaml.safe_dump(study))
-    ensembles = {**yaml.safe_load((REPO / "inputs/studies/ensembles.yaml").read_text()),
-                 "realisations": 4, "lammps_realisations": 2}  # seconds, not minutes
-    (folder / "inputs/studies/ensembles.yaml").write_text(yaml.safe_dump(ensembles))
-    (folder / "inputs/pipeline.yaml").write_text(yaml.safe_dump(pipeline_config))
-    for name, data in scenes.items():
-        (folder / f"inputs/scenes/{name}.yaml").write_text(yaml.safe_dump(data))
-    return folder
-
-
-TINY = {"name": "tiny", "bead_diameter": 4.76e-3,
-        "chain": [{"material": "steel316", "count": 3}, {"material": "ptfe", "count": 2},
-                  {"material": "steel316", "count": 2}],
-        "striker": {"material": "al2o3", "mass": 0.47e-3, "drop_height": 0.004},
-        "wall": {"material": "steel316"}, "gravity": 9.81,
-        "sensors": {"top": 2, "soft": 4, "bottom": 7},
-        "run": {"duration": 2.0e-4, "timestep": 1.0e-8, "output_interval": 1.0e-6}}
-
-
-# The tiny workspace's accuracy study: few timesteps and tolerances, so it runs in seconds.
-TINY_STUDY = {"timesteps": {"smallest": 1.0e-8, "largest": 1.0e-6},
-              "adaptive_tolerances": [1.0e-8],
-              "converged": {"tolerance": 1.0e-11, "richardson_timesteps": [2.0e-8, 1.0e-8]},
-              "output_intervals": {"timestep": 1.0e-8, "intervals": [1.0e-7, 1.0e-6]}}
-
-
 def _plan(work: Path, *args) -> CompletedProcess:
     return snakemake("-n", *args, cwd=work, env={"PYTHONPATH": str(work)})
 
@@ -121,7 +74,7 @@ def _plan(work: Path, *args) -> CompletedProcess:
 @pytest.mark.parametrize("config,words", [({"scenes": ["nope"]}, "unknown scene(s) nope"),
                                           ({"scenes": "all", "extra": 1}, "extra")])
 def test_bad_pipeline_config_is_a_clear_error(tmp_path, config, words):
-    work = _workspace(tmp_path, config, {"tiny": TINY})
+    work = workspace(tmp_path, config, {"tiny": TINY})
     result = _plan(work)
     assert result.returncode != 0
     assert words in result.stdout + result.stderr
@@ -129,7 +82,7 @@ def test_bad_pipeline_config_is_a_clear_error(tmp_path, config, words):
 
 
 def test_a_scene_with_an_unknown_figure_stops_the_plan_with_one_line(tmp_path):
-    work = _workspace(tmp_path, {"scenes": "all"}, {"tiny": {**TINY, "figures": ["wall_force"]}})
+    work = workspace(tmp_path, {"scenes": "all"}, {"tiny": {**TINY, "figures": ["wall_force"]}})
     result = _plan(work)
     assert result.returncode != 0
     assert ("error: inputs/scenes/tiny.yaml: figures[0]: 'wall_force' is not one of"
@@ -142,8 +95,8 @@ def plan_beside_a_bad_name(tmp_path_factory):
     """The plan of a workspace whose one good scene (tiny) lists the figure wall_forces in its
     own figures key, beside a scene file whose name has a space (one Snakefile read for the
     two tests below)."""
-    work = _workspace(tmp_path_factory.mktemp("plan"), {"scenes": "all"},
-                      {"tiny": {**TINY, "figures": ["wall_forces"]}})
+    work = workspace(tmp_path_factory.mktemp("plan"), {"scenes": "all"},
+                     {"tiny": {**TINY, "figures": ["wall_forces"]}})
     (work / "inputs/scenes/my scene.yaml").write_text(yaml.safe_dump({**TINY, "name": "my scene"}))
     result = _plan(work, "--quiet", "rules")
     assert result.returncode == 0, result.stderr
@@ -162,63 +115,11 @@ def test_a_scene_file_with_a_bad_name_is_reported_and_the_others_still_plan(plan
 
 # ---- one end-to-end run, read by the tests below ----------------------------------------------
 
-# The tiny design study in fewer jobs: one exhaustive batch and one annealing start per loading
-# (tests/unit/test_design.py splits the space into batches and anneals from several starts);
-# the merge, the written scenes (its five best and two yardsticks per loading, the least the
-# schema allows), their ensembles and the verdict are the same.
-PIPELINE_DESIGN = {**TINY_DESIGN, "loadings": {
-    name: {**loading, "exhaustive": {**loading["exhaustive"], "batch": 1000},
-           "annealing": {**loading["annealing"], "starts": 1}}
-    for name, loading in TINY_DESIGN["loadings"].items()}}
-# The scenes the design study starts from (base scenes and yardsticks), and benchmarks/scale.py's.
-PAPER_SCENES = ("double_container_solitary", "double_container_shock", "uniform_steel_solitary",
-                "double_container_precompressed_solitary")
-BENCHMARK_CHAIN = "double_container_precompressed_solitary"  # its paper chain, run for 0.2 ms here
-
-
-@dataclass
-class PipelineRun:
-    work: Path  # the workspace
-    imports: Path  # each step's imported modules (RECORD_MODULES), one file per process
-    again: CompletedProcess  # both targets run once more
-    summary: list[dict]  # --detailed-summary's rows after the edit of the dump reader
-
-
-def _detailed_summary(work, env, *targets) -> list[dict]:
-    """snakemake --detailed-summary: a row per output (its rule, the input files and shell
-    command recorded when it was made, and whether the plan updates it)."""
-    summary = snakemake("--detailed-summary", *targets, cwd=work, env=env)
-    assert summary.returncode == 0, summary.stderr
-    lines = summary.stdout.strip().splitlines()
-    header = lines[0].split("\t")
-    return [dict(zip(header, line.split("\t"), strict=False)) for line in lines[1:]]
-
-
 @pytest.fixture(scope="session")
-def pipeline_run(tmp_path_factory) -> PipelineRun:
-    """The session's one pipeline run, in a workspace of the tiny scene and the tiny design
-    study: `snakemake design`, then the default target (whose report then has the design
-    section), then both once more; then the dump reader edited (an edit, not a touch: Snakemake
-    skips inputs whose mtime changed but checksum did not) and the detailed summary read."""
-    root = tmp_path_factory.mktemp("pipeline")
-    work = _workspace(root / "work", {"scenes": ["tiny"], "cost_sizes": [32],
-                                      "design_study": "inputs/studies/design.yaml"},
-                      {"tiny": TINY})
-    for name in PAPER_SCENES:
-        scene = yaml.safe_load((REPO / f"inputs/scenes/{name}.yaml").read_text())
-        if name == BENCHMARK_CHAIN:
-            scene["run"]["duration"] = 2.0e-4  # its 2 ms are 160 000 steps in each engine
-        (work / f"inputs/scenes/{name}.yaml").write_text(yaml.safe_dump(scene))
-    (work / "inputs/studies/design.yaml").write_text(yaml.safe_dump(PIPELINE_DESIGN))
-    imports = root / "imports"
-    env = {"PYTHONPATH": str(work), RECORD_MODULES: str(imports)}
-    for targets in (["design"], []):
-        done = snakemake("--cores", "2", *targets, cwd=work, env=env)
-        assert done.returncode == 0, done.stderr[-3000:]
-    again = snakemake("--cores", "2", "all", "design", cwd=work, env=env)
-    dumps = work / "analysis/engines/lammps/dumps.py"
-    dumps.write_text(dumps.read_text() + "# edited\n")
-    return PipelineRun(work, imports, again, _detailed_summary(work, env, "all", "design"))
+def pipeline_run(pipeline_in_background) -> PipelineRun:
+    """The session's one pipeline run (tests/integration/pipeline_run.py), started by
+    tests/conftest.py at the session's first test."""
+    return pipeline_in_background.result()
 
 
 @pytest.mark.slow
