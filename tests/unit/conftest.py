@@ -1,4 +1,5 @@
-"""The unit tier (`make test-fast`): pure Python, numba allowed; no LAMMPS and no Snakemake.
+"""The unit tier (`make test-fast`): pure Python, numba allowed, run in the pytest process (a
+`python -m analysis` process only to see bad input refused); no LAMMPS and no Snakemake.
 Every test here runs under a guard that fails it if it carries an integration marker or if
 it, or a Python process it starts, starts lmp, mpiexec or snakemake (guard/sitecustomize.py),
 so that the tier cannot silently grow slow."""
