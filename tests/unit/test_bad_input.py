@@ -1,4 +1,4 @@
-"""Tier 5: the bad-input catalogue. Every malformed scene or command line, and every unit slip
+"""The bad-input catalogue. Every malformed scene or command line, and every unit slip
 that makes running pointless, exits with status 2 and one line `error: FILE: KEY: problem;
 fix: ...`, and writes nothing into --out (the slips that can still make sense to run are
 warnings: tests/unit/test_unit_slips.py)."""
