@@ -3,13 +3,14 @@
 #   make test        set up .venv/ and run the test suite: tests/unit/, then tests/integration/
 #   make test-fast   the unit tier only (tests/unit/: no LAMMPS, no Snakemake; under a minute)
 #   make test-slurm  the SLURM tier: start a one-node SLURM here (root), run it, stop it
+#   make test-browser  the HTML report read in Chromium at a laptop's size (root: installs it)
 PYTHON ?= python3.11
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= 2
 
-.PHONY: reproduce test test-fast test-slurm benchmark lint clean
+.PHONY: reproduce test test-fast test-slurm test-browser benchmark lint clean
 
 $(STAMP): envs/requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -38,6 +39,13 @@ test-fast: $(STAMP)
 test-slurm: $(STAMP)
 	scripts/slurm-local.sh start
 	$(BIN)/python -m pytest -m slurm; status=$$?; scripts/slurm-local.sh stop && exit $$status
+
+# pytest -m browser: the HTML report of a small pipeline run read in Debian's chromium at
+# 1366x768 (Playwright, pinned in envs/); installs chromium with apt-get if missing (root)
+test-browser: $(STAMP)
+	command -v chromium > /dev/null || (apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium > /dev/null)
+	$(BIN)/python -m pytest -m browser
 
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/reference_step.py

@@ -1,5 +1,7 @@
 """The one Jinja2 environment of the project (templates/), and its filters."""
 
+from functools import cache
+
 import jinja2
 
 from analysis.paths import TEMPLATES
@@ -10,6 +12,7 @@ def full(value) -> str:
     return repr(float(value))
 
 
+@cache  # one environment per process: it compiles each template once
 def environment() -> jinja2.Environment:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES),
                              undefined=jinja2.StrictUndefined, trim_blocks=True,

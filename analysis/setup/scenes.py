@@ -11,6 +11,7 @@ Lengths in m, masses in kg, forces in N, times in s; bead 1 is the top bead.
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 from pathlib import Path
 
 import yaml
@@ -172,8 +173,23 @@ def _material(materials: dict[str, Material], name: str, path, key: str) -> Mate
 
 
 def load(path, materials_path=MATERIALS) -> Scene:
-    """Read, validate and freeze a scene file."""
-    path = Path(path)
+    """Read, validate and freeze a scene file. An unchanged file (and materials file) is read
+    once per process: a Scene is frozen, and the Snakefile asks for each scene several times."""
+    try:
+        stamps = tuple((str(p), Path(p).stat().st_mtime_ns, Path(p).stat().st_size)
+                       for p in (path, materials_path))
+    except OSError:  # a missing file: read it, for the one-line error
+        return _read(Path(path), materials_path)
+    return _read_once(stamps)
+
+
+@lru_cache(maxsize=256)
+def _read_once(stamps: tuple) -> Scene:
+    (path, _, _), (materials_path, _, _) = stamps
+    return _read(Path(path), materials_path)
+
+
+def _read(path: Path, materials_path) -> Scene:
     data = load_validated(path, "scene.schema.json")
     if data["name"] != path.stem:
         raise InputError(path, "name", f"'{data['name']}' differs from the file name '{path.stem}'",

@@ -8,6 +8,7 @@ written as one (8, not 8.0)."""
 import json
 import math
 import re
+from functools import cache
 from pathlib import Path
 
 import jsonschema
@@ -110,15 +111,19 @@ def _non_finite(data, where=()):
     return None
 
 
+@cache  # a schema file is read and its validator built once per process
+def _validator(schema_path: Path):
+    return _Validator(json.loads(schema_path.read_text()))
+
+
 def validate(data, schema_name: str, path) -> None:
     """Validate data against inputs/schemas/<schema_name>; raise InputError on the first error."""
     bad = _non_finite(data)
     if bad is not None:
         raise InputError(path, _key_of(bad), "is not a finite number (NaN or infinity)",
                          "give a finite number")
-    schema = json.loads((SCHEMAS / schema_name).read_text())
-    validator = _Validator(schema)
-    errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
+    errors = sorted(_validator(SCHEMAS / schema_name).iter_errors(data),
+                    key=lambda e: list(e.absolute_path))
     if errors:
         error = errors[0]
         raise InputError(path, _key_of(error.absolute_path), error.message, _fix_for(error))
