@@ -14,8 +14,8 @@ from analysis.measure import compare, observables
 from analysis.measure.runs import MemoryRuns
 from analysis.pipeline import steps
 from analysis.report import document as report
+from analysis.studies import disagreements
 from analysis.studies.disagreements import report as disagreements_report
-from analysis.studies.disagreements import study as disagreements
 from tests.unit.test_disagreements import TINY, write_config
 
 
