@@ -19,11 +19,13 @@ the step (the pipeline tests check this on a real run).
 """
 
 import ast
+import json
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
 from analysis import paths
+from analysis.files import write_json
 
 PACKAGE = "analysis"
 STEPS = "analysis.pipeline.steps"
@@ -222,7 +224,37 @@ def module_files(modules) -> list[str]:
     return _files(closure(set(modules)))
 
 
+def _stamps() -> list:
+    """(path, mtime, size) of every file the closures are read from (the package's sources
+    and the data files of DATA, as listed now): the key of the cache below."""
+    files = sorted({*paths.PACKAGE.rglob("*.py"), *(f for fs in DATA.values() for f in fs)})
+    return [(str(f), f.stat().st_mtime_ns, f.stat().st_size) for f in files]
+
+
+CACHE = paths.REPO / ".snakemake" / "code_inputs.json"  # beside Snakemake's own metadata
+
+
+@cache
+def _cached() -> dict:
+    """The steps' code inputs of an earlier read, if no source or data file has changed since
+    (a dry run on a finished pipeline then parses no source); an empty record otherwise."""
+    stamps = _stamps()
+    try:
+        record = json.loads(CACHE.read_text())
+    except (OSError, ValueError):
+        record = {}
+    return record if record.get("stamps") == json.loads(json.dumps(stamps)) else \
+        {"stamps": stamps, "steps": {}}
+
+
 def step_files(step: str) -> list[str]:
     """The step's code inputs: its modules' files and the data files they read, relative to
-    the repository, sorted."""
-    return _files(step_modules(step))
+    the repository, sorted (kept in CACHE while the sources are unchanged)."""
+    record = _cached()
+    if step not in record["steps"]:
+        record["steps"][step] = _files(step_modules(step))
+        try:
+            write_json(CACHE, record)
+        except OSError:  # a read-only checkout: the cache is only a saving
+            pass
+    return record["steps"][step]

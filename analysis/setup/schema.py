@@ -18,7 +18,7 @@ from analysis.errors import InputError
 from analysis.paths import SCHEMAS
 
 
-class _Loader(yaml.SafeLoader):
+class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml's parser: 5x faster
     """SafeLoader that reads 1e9 and 193.0e9 as floats, as YAML 1.2 does (PyYAML's
     YAML 1.1 rules need a signed exponent and would make them strings)."""
 
