@@ -19,5 +19,5 @@ SECTIONS = {
     "provenance": "Provenance",
 }
 # The claims of the first page's headline (keys of analysis.paper.claims.CLAIMS), in order.
-HEADLINE = ("uniform_wall", "single_wall", "uniform_over_single", "single_over_double",
-            "uniform_over_double")
+# Four rows: the first page must fit a laptop's window (1366x768) with its title.
+HEADLINE = ("uniform_wall", "uniform_over_single", "single_over_double", "uniform_over_double")
