@@ -221,12 +221,17 @@ def check_integrator(engine: str, integrator: str, path, key: str = "--integrato
 
 def run_engine(model, engine: str, workdir=None, check: bool = True, integrator="verlet",
                keep_dumps: bool = False):
-    """Trajectory of the model in one engine; LAMMPS keeps its files in workdir (required),
-    its dumps only with keep_dumps."""
+    """Trajectory of the model in one engine; LAMMPS keeps its files in workdir (a scratch
+    folder, removed afterwards, if None), its dumps only with keep_dumps."""
+    import tempfile
+
     from analysis.engines import ENGINES
     check_integrator(engine, integrator, model.scene.path)
     if engine == "reference":
         return run_reference(model, check, integrator)
+    if engine == "lammps" and workdir is None:
+        with tempfile.TemporaryDirectory(prefix="lammps-") as tmp:
+            return run_lammps_engine(model, Path(tmp) / "run", check)
     if engine == "lammps":
         return run_lammps_engine(model, workdir, check, keep_dumps)
     raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
@@ -315,9 +320,7 @@ def auto_scene(scene, tolerance: float, integrator: str, max_hours: float = MAX_
 
 def lammps_in_scratch(model):
     """One LAMMPS run of a model in a scratch folder of its own, removed afterwards."""
-    import tempfile
-    with tempfile.TemporaryDirectory(prefix="lammps-") as tmp:
-        return run_lammps_engine(model, Path(tmp) / "run")
+    return run_engine(model, "lammps")
 
 
 def prepare(scene, engine: str = "reference", timestep=None, duration=None,
@@ -375,16 +378,10 @@ def _engine_run(model, engine: str, workdir=None, integrator: str = "verlet",
                 signals_only: bool = False, keep_dumps: bool = False):
     """One engine's trajectory (with signals_only, its last chunk's: the signals were
     reduced as it went), signals table and largest overlap."""
-    import tempfile
-
     from analysis.measure import health, observables
     if signals_only:
         return reference_signals(model, integrator=integrator)
-    if engine == "lammps" and workdir is None:
-        with tempfile.TemporaryDirectory(prefix="lammps-") as tmp:
-            traj = run_engine(model, engine, Path(tmp) / "run", integrator=integrator)
-    else:
-        traj = run_engine(model, engine, workdir, integrator=integrator, keep_dumps=keep_dumps)
+    traj = run_engine(model, engine, workdir, integrator=integrator, keep_dumps=keep_dumps)
     return traj, observables.signals(model, traj), health.largest_overlap(model, traj)
 
 

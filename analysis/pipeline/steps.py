@@ -6,8 +6,10 @@ call, one function per command.
     plot           : the figures of a folder simulate or run wrote
     reference_run  : the pipeline's reference run and its perturbed twin (signals only)
     lammps_run     : render, run lmp, parse the dumps (then deleted), into a run folder; then
-                     (given the results root) scene_outputs
-    scene_outputs  : compare the three runs, then the scene's figures
+                     (given the results root) compare_scene
+    compare_scene  : compare a scene's three runs (its comparison.json)
+    scene_figures  : a scene's force stack and space-time map (the rule scene_figures)
+    scene_outputs  : compare_scene, then scene_figures, in one process (by hand)
     accuracy_scene, accuracy : the accuracy study (one scene; across scenes)
     disagreements  : each disagreement with the paper examined (its study's runs, figure)
     ensembles      : the chaotic scenes as ensembles in both engines; their claims decided on them
