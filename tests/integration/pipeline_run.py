@@ -2,10 +2,13 @@
 
 A workspace is a folder with its own copy of the code and small inputs (workspace()). The
 pipeline run (tests/integration/test_pipeline.py reads it) is one process of its own,
-`python -m tests.integration.pipeline_run ROOT`, on ROOT/work: `snakemake design` on the tiny
-design study, then the default target on the tiny scene (whose report then has the design
-section), then both once more; then the dump reader edited and `--detailed-summary` read. It
-writes each command's exit status and output to ROOT/runs.json.
+`python -m tests.integration.pipeline_run ROOT`, on ROOT/work: the targets `design` (the tiny
+design study) and `all` (the default, on the tiny scene) but the report, in one invocation so
+that their jobs share the cores; then the default target, which is then the report alone,
+with the design section (the report rule reads the design study's record only when it exists
+as the Snakefile is read); then both targets once more; then the dump reader edited and
+`--detailed-summary` read. It writes each command's exit status and output to
+ROOT/runs.json.
 
 tests/conftest.py starts it at the session's first test when the session holds a test that
 reads it, so that its jobs run beside the tests before that one: they are single-threaded
@@ -113,7 +116,8 @@ def main(root: Path) -> None:
                      "stderr": done.stderr})
         return done.returncode == 0
 
-    if run("--cores", "2", "design") and run("--cores", "2") and run("--cores", "2", "all", "design"):
+    if (run("--cores", "2", "all", "design", "--omit-from", "report") and run("--cores", "2")
+            and run("--cores", "2", "all", "design")):
         # an edit, not a touch: Snakemake skips inputs whose mtime changed but checksum did not
         edited = work / EDITED
         edited.write_text(edited.read_text() + "# edited\n")

@@ -1,7 +1,7 @@
 """The Snakemake pipeline: the real Snakefile's plan, lint and SLURM profile; plans of small
 workspaces (bad configurations, figures across scenes, bad scene names); and the session's one
 end-to-end run (tests/integration/pipeline_run.py), which the last tests read: the tiny scene
-by the default target and the tiny design study by `snakemake design` in both engines, each
+by the default target and the tiny design study by the target design in both engines, each
 rule's code inputs against the modules its step imported, a second run with nothing to do,
 and the plan after an edit."""
 
@@ -177,7 +177,7 @@ def test_editing_the_dump_reader_replans_the_lammps_runs_and_what_follows_not_th
 @pytest.mark.slow
 @pytest.mark.lammps
 def test_the_design_study_runs_through_the_pipeline_in_both_engines(pipeline_run):
-    """`snakemake design` on the tiny study: its jobs, the merge, the written scenes run by the
+    """The target design on the tiny study: its jobs, the merge, the written scenes run by the
     normal rules in both engines, the ensembles and the verdict."""
     design = pipeline_run.work / "results/design"
     record = json.loads((design / "design.json").read_text())
