@@ -38,8 +38,26 @@ def start():
         proc.wait()
 
 
-def _wait_until_running(proc, seconds):
-    time.sleep(seconds)
+# How long a started `simulate` may take to reach its run (it imports the engines and reads
+# the scene first): 1-5 s here; with other jobs loading both cores (load 5-6), lmp was not
+# up after 30 s, and a SIGINT sent 3 s after the start came before Python's handler.
+START_S = 120
+
+
+def _until(started, proc, what: str) -> None:
+    """Wait until started() is true; fail if proc ends first or START_S pass."""
+    deadline = time.monotonic() + START_S
+    while not started():
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() < deadline, f"{what} did not start within {START_S} s"
+        time.sleep(0.1)
+
+
+def _wait_until_running(proc, out):
+    """Until simulate has staged the folder that will replace out (files.staged_dir: its run
+    starts next), then one second more: the run is under way."""
+    _until(lambda: any(out.parent.glob(f".{out.name}.new-*")), proc, "the run")
+    time.sleep(1.0)
     assert proc.poll() is None, proc.stderr.read()
 
 
@@ -50,11 +68,11 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
     assert first.returncode == 0
     before = (out / "summary.json").read_text()
     proc = start(out, "--duration", "2.0", "--timestep", "1e-8")  # 2e8 steps: ~12 s
-    _wait_until_running(proc, 3.0)
+    _wait_until_running(proc, out)
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
     proc.wait(10)
-    # The loop returns to Python every CHUNK_STEPS steps (~0.15 s): 2 s covers start-up noise.
+    # The loop returns to Python every CHUNK_STEPS steps (~0.15 s): 2 s covers the noise.
     assert time.perf_counter() - sent < 2.0
     assert proc.returncode == 130 and "interrupted" in proc.stderr.read()
     assert (out / "summary.json").read_text() == before  # the earlier complete set, unmixed
@@ -65,13 +83,11 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
 @pytest.mark.lammps
 def test_killing_simulate_ends_lammps_too(tmp_path, start):
     proc = start(tmp_path / "out", "--engine", "lammps", "--duration", "0.5")  # 5e7 steps
-    deadline = time.time() + 30
-    lmp = []
-    while time.time() < deadline and not lmp:
-        lmp = [c for c in psutil.Process(proc.pid).children(recursive=True)
-               if "lmp" in c.name()]
-        time.sleep(0.2)
-    assert lmp, "lmp never started"
+
+    def running_lmp():
+        return [c for c in psutil.Process(proc.pid).children(recursive=True) if "lmp" in c.name()]
+    _until(running_lmp, proc, "lmp")
+    lmp = running_lmp()
     proc.send_signal(signal.SIGTERM)
     proc.wait(15)
     gone, alive = psutil.wait_procs(lmp, timeout=10)
