@@ -87,6 +87,10 @@ PAPER_SCENES = ("double_container_solitary", "double_container_shock", "uniform_
                 "double_container_precompressed_solitary")
 BENCHMARK_CHAIN = "double_container_precompressed_solitary"  # its paper chain, run for 0.2 ms here
 EDITED = "analysis/engines/lammps/dumps.py"  # the dump reader, edited before the summary
+# Snakemake's greedy scheduler starts the next job as one ends; its default (ilp) first solves
+# an integer programme in a CBC process, 46 times in this run, while a core waits. The jobs
+# and their outputs are the same: only their order differs.
+SCHEDULER = ("--scheduler", "greedy")
 
 
 def build(root: Path) -> None:
@@ -103,7 +107,12 @@ def build(root: Path) -> None:
 
 
 def _env(root: Path) -> dict:
-    return {"PYTHONPATH": str(root / "work"), RECORD_MODULES: str(root / "imports")}
+    """The steps' environment. One numba thread each: Snakemake counts a core per job, and
+    the jobs that run batches (design_job, design_ensemble, ensembles) would each start a
+    thread per core beside the other job and the tests (the batches are the same to the bit
+    on any number of threads: tests/unit/test_batch.py)."""
+    return {"PYTHONPATH": str(root / "work"), RECORD_MODULES: str(root / "imports"),
+            "NUMBA_NUM_THREADS": "1"}
 
 
 def main(root: Path) -> None:
@@ -111,7 +120,7 @@ def main(root: Path) -> None:
     work, runs = root / "work", []
 
     def run(*args):
-        done = snakemake(*args, cwd=work, env=_env(root))
+        done = snakemake(*args, *SCHEDULER, cwd=work, env=_env(root))
         runs.append({"args": list(args), "returncode": done.returncode, "stdout": done.stdout,
                      "stderr": done.stderr})
         return done.returncode == 0
