@@ -2,10 +2,13 @@
 
 A workspace is a folder with its own copy of the code and small inputs (workspace()). The
 pipeline run (tests/integration/test_pipeline.py reads it) is one process of its own,
-`python -m tests.integration.pipeline_run ROOT`, on ROOT/work: `snakemake design` on the tiny
-design study, then the default target on the tiny scene (whose report then has the design
-section), then both once more; then the dump reader edited and `--detailed-summary` read. It
-writes each command's exit status and output to ROOT/runs.json.
+`python -m tests.integration.pipeline_run ROOT`, on ROOT/work: the targets `design` (the tiny
+design study) and `all` (the default, on the tiny scene) but the report, in one invocation so
+that their jobs share the cores; then the default target, which is then the report alone,
+with the design section (the report rule reads the design study's record only when it exists
+as the Snakefile is read); then both targets once more; then the dump reader edited and
+`--detailed-summary` read. It writes each command's exit status and output to
+ROOT/runs.json.
 
 tests/conftest.py starts it at the session's first test when the session holds a test that
 reads it, so that its jobs run beside the tests before that one: they are single-threaded
@@ -84,6 +87,10 @@ PAPER_SCENES = ("double_container_solitary", "double_container_shock", "uniform_
                 "double_container_precompressed_solitary")
 BENCHMARK_CHAIN = "double_container_precompressed_solitary"  # its paper chain, run for 0.2 ms here
 EDITED = "analysis/engines/lammps/dumps.py"  # the dump reader, edited before the summary
+# Snakemake's greedy scheduler starts the next job as one ends; its default (ilp) first solves
+# an integer programme in a CBC process, 46 times in this run, while a core waits. The jobs
+# and their outputs are the same: only their order differs.
+SCHEDULER = ("--scheduler", "greedy")
 
 
 def build(root: Path) -> None:
@@ -100,7 +107,12 @@ def build(root: Path) -> None:
 
 
 def _env(root: Path) -> dict:
-    return {"PYTHONPATH": str(root / "work"), RECORD_MODULES: str(root / "imports")}
+    """The steps' environment. One numba thread each: Snakemake counts a core per job, and
+    the jobs that run batches (design_job, design_ensemble, ensembles) would each start a
+    thread per core beside the other job and the tests (the batches are the same to the bit
+    on any number of threads: tests/unit/test_batch.py)."""
+    return {"PYTHONPATH": str(root / "work"), RECORD_MODULES: str(root / "imports"),
+            "NUMBA_NUM_THREADS": "1"}
 
 
 def main(root: Path) -> None:
@@ -108,12 +120,13 @@ def main(root: Path) -> None:
     work, runs = root / "work", []
 
     def run(*args):
-        done = snakemake(*args, cwd=work, env=_env(root))
+        done = snakemake(*args, *SCHEDULER, cwd=work, env=_env(root))
         runs.append({"args": list(args), "returncode": done.returncode, "stdout": done.stdout,
                      "stderr": done.stderr})
         return done.returncode == 0
 
-    if run("--cores", "2", "design") and run("--cores", "2") and run("--cores", "2", "all", "design"):
+    if (run("--cores", "2", "all", "design", "--omit-from", "report") and run("--cores", "2")
+            and run("--cores", "2", "all", "design")):
         # an edit, not a touch: Snakemake skips inputs whose mtime changed but checksum did not
         edited = work / EDITED
         edited.write_text(edited.read_text() + "# edited\n")

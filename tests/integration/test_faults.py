@@ -38,8 +38,26 @@ def start():
         proc.wait()
 
 
-def _wait_until_running(proc, seconds):
-    time.sleep(seconds)
+# How long a started `simulate` may take to reach its run (it imports the engines and reads
+# the scene first): 1-5 s here; with other jobs loading both cores (load 5-6), lmp was not
+# up after 30 s, and a SIGINT sent 3 s after the start came before Python's handler.
+START_S = 120
+
+
+def _until(started, proc, what: str) -> None:
+    """Wait until started() is true; fail if proc ends first or START_S pass."""
+    deadline = time.monotonic() + START_S
+    while not started():
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() < deadline, f"{what} did not start within {START_S} s"
+        time.sleep(0.1)
+
+
+def _wait_until_running(proc, out):
+    """Until simulate has staged the folder that will replace out (files.staged_dir: its run
+    starts next), then one second more: the run is under way."""
+    _until(lambda: any(out.parent.glob(f".{out.name}.new-*")), proc, "the run")
+    time.sleep(1.0)
     assert proc.poll() is None, proc.stderr.read()
 
 
@@ -51,7 +69,7 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
     before = (out / "summary.json").read_text()
     proc = start(out, "--duration", "2.0", "--timestep", "1e-8",  # 2e8 steps: ~12 s
                  "--max-output-gb", "4")  # 3.1 GB estimated: allowed, the run is stopped first
-    _wait_until_running(proc, 3.0)
+    _wait_until_running(proc, out)
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
     proc.wait(10)
@@ -71,14 +89,11 @@ def _long_lammps_run(start, out):
     """A started long LAMMPS simulate, and its lmp processes once they run."""
     proc = start(out, "--engine", "lammps", "--duration", "0.5",  # 5e7 steps
                  "--max-output-gb", "8")  # 4.6 GB estimated (dumps): allowed, lmp is killed first
-    deadline = time.time() + 30
-    lmp = []
-    while time.time() < deadline and not lmp:
-        lmp = [c for c in psutil.Process(proc.pid).children(recursive=True)
-               if "lmp" in c.name()]
-        time.sleep(0.2)
-    assert lmp, "lmp never started"
-    return proc, lmp
+
+    def running_lmp():
+        return [c for c in psutil.Process(proc.pid).children(recursive=True) if "lmp" in c.name()]
+    _until(running_lmp, proc, "lmp")
+    return proc, running_lmp()
 
 
 @pytest.mark.lammps
