@@ -220,8 +220,10 @@ def _files(modules) -> list[str]:
 
 def module_files(modules) -> list[str]:
     """The files of these modules and of everything they import, relative to the repository:
-    the code inputs of a rule that runs a script outside the steps (e.g. a benchmark)."""
-    return _files(closure(set(modules)))
+    the code inputs of a rule that runs a script outside the steps (e.g. a benchmark); kept
+    in CACHE like step_files."""
+    key = "modules " + " ".join(sorted(modules))
+    return _remembered(key, lambda: _files(closure(set(modules))))
 
 
 def _stamps() -> list:
@@ -236,25 +238,32 @@ CACHE = paths.REPO / ".snakemake" / "code_inputs.json"  # beside Snakemake's own
 
 @cache
 def _cached() -> dict:
-    """The steps' code inputs of an earlier read, if no source or data file has changed since
-    (a dry run on a finished pipeline then parses no source); an empty record otherwise."""
+    """The code inputs (step_files, module_files) of an earlier read, if no source or data
+    file has changed since (a dry run on a finished pipeline then parses no source); an
+    empty record otherwise."""
     stamps = _stamps()
     try:
         record = json.loads(CACHE.read_text())
     except (OSError, ValueError):
         record = {}
-    return record if record.get("stamps") == json.loads(json.dumps(stamps)) else \
-        {"stamps": stamps, "steps": {}}
+    same = record.get("stamps") == json.loads(json.dumps(stamps)) and "files" in record
+    return record if same else {"stamps": stamps, "files": {}}
+
+
+def _remembered(key: str, files) -> list[str]:
+    """files() (a sorted list of paths), kept in CACHE under key while the sources are
+    unchanged."""
+    record = _cached()
+    if key not in record["files"]:
+        record["files"][key] = files()
+        try:
+            write_json(CACHE, record)
+        except OSError:  # a read-only checkout: the cache is only a saving
+            pass
+    return record["files"][key]
 
 
 def step_files(step: str) -> list[str]:
     """The step's code inputs: its modules' files and the data files they read, relative to
     the repository, sorted (kept in CACHE while the sources are unchanged)."""
-    record = _cached()
-    if step not in record["steps"]:
-        record["steps"][step] = _files(step_modules(step))
-        try:
-            write_json(CACHE, record)
-        except OSError:  # a read-only checkout: the cache is only a saving
-            pass
-    return record["steps"][step]
+    return _remembered(step, lambda: _files(step_modules(step)))
