@@ -9,6 +9,7 @@ import pytest
 import yaml
 
 from analysis.paths import REPO
+from analysis.report import HEADLINE
 from tests import browser
 from tests.helpers import snakemake
 from tests.integration.pipeline_run import TINY, workspace
@@ -53,6 +54,21 @@ def test_the_first_page_title_is_on_screen_at_a_laptops_size(page, report):
     title = page.get_by_text(report[1], exact=True).first
     title.scroll_into_view_if_needed()
     assert browser.on_screen(title.bounding_box()), title.bounding_box()
+
+
+def test_the_first_page_fits_a_laptops_window_with_the_whole_headline(page, report):
+    """This run evaluates fewer of the headline's claims (analysis.report.HEADLINE) than the
+    full pipeline: the page must fit with all of them, each missing row as tall as the
+    tallest row shown. The app centres a page shorter than the window (this one's title is
+    ~125 px down) and a longer one overflows above the window's top, so what must fit is
+    the page's height, from the title's top to the end of its last paragraph."""
+    title = page.get_by_text(report[1], exact=True).first.bounding_box()
+    end = page.get_by_text("is the whole report in one file").first.bounding_box()
+    rows = [r.bounding_box() for r in page.locator("table tbody tr").all()]
+    assert rows, "no headline rows on the first page"
+    added = (len(HEADLINE) - len(rows)) * max(r["height"] for r in rows)
+    height = end["y"] + end["height"] - title["y"] + added
+    assert height <= browser.LAPTOP["height"], (title, end, added)
 
 
 def test_the_claims_tables_first_row_is_on_screen_after_scrolling_to_it(page):
