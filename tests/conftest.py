@@ -48,12 +48,24 @@ pipeline's steps (no Snakemake), as (config, search, out folder, the jobs' parts
     return config, search, folder / "out", [json.loads(p.read_text()) for p in parts]
 
 
+def _reads_the_pipeline_run(item) -> bool:
+    return "pipeline_run" in getattr(item, "fixturenames", ())
+
+
+def pytest_collection_modifyitems(items):
+    """The tests that read the pipeline run go last (in their order): every other test runs
+    while that run's jobs do, instead of after it, when the cores would otherwise wait for
+    its last, single jobs (the report)."""
+    items[:] = ([i for i in items if not _reads_the_pipeline_run(i)]
+                + [i for i in items if _reads_the_pipeline_run(i)])
+
+
 @pytest.fixture(scope="session", autouse=True)
 def pipeline_in_background(request, tmp_path_factory):
     """When the session holds a test that reads the pipeline run (fixture pipeline_run), that
     run's process, started at the session's first test (tests/integration/pipeline_run.py
     says why) and ended with the session if it is still going; None otherwise."""
-    if not any("pipeline_run" in getattr(item, "fixturenames", ()) for item in request.session.items):
+    if not any(_reads_the_pipeline_run(item) for item in request.session.items):
         yield None
         return
     from tests.integration.pipeline_run import Background

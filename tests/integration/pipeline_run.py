@@ -21,6 +21,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -120,9 +121,10 @@ def main(root: Path) -> None:
     work, runs = root / "work", []
 
     def run(*args):
+        start = time.perf_counter()
         done = snakemake(*args, *SCHEDULER, cwd=work, env=_env(root))
         runs.append({"args": list(args), "returncode": done.returncode, "stdout": done.stdout,
-                     "stderr": done.stderr})
+                     "stderr": done.stderr, "seconds": time.perf_counter() - start})
         return done.returncode == 0
 
     if (run("--cores", "2", "all", "design", "--omit-from", "report") and run("--cores", "2")
