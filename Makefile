@@ -4,13 +4,14 @@
 #   make test-fast   the unit tier only (tests/unit/: no LAMMPS, no Snakemake; under a minute)
 #   make test-slurm  the SLURM tier: start a one-node SLURM here (root), run it, stop it
 #   make test-browser  the HTML report read in Chromium at a laptop's size (root: installs it)
+#   make test-lammps-system  the paper's scenes in Debian's LAMMPS against the wheel's (root: installs it)
 PYTHON ?= python3.11
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= 2
 
-.PHONY: reproduce test test-fast test-slurm test-browser benchmark lint clean
+.PHONY: reproduce test test-fast test-slurm test-browser test-lammps-system benchmark lint clean
 
 $(STAMP): envs/requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -46,6 +47,15 @@ test-browser: $(STAMP)
 	command -v chromium > /dev/null || (apt-get update -qq && \
 		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium > /dev/null)
 	$(BIN)/python -m pytest -m browser
+
+# pytest -m lammps_system: every paper scene through simulate --engine lammps in Debian's
+# LAMMPS (GRANULAR_CONTAINERS_LMP=$(DEBIAN_LMP)) and in the wheel's, wall peaks within 1e-9;
+# installs Debian's lammps with apt-get if missing (root)
+DEBIAN_LMP ?= /usr/bin/lmp
+test-lammps-system: $(STAMP)
+	test -x $(DEBIAN_LMP) || (apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq lammps > /dev/null)
+	DEBIAN_LMP=$(DEBIAN_LMP) $(BIN)/python -m pytest -m lammps_system
 
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/reference_step.py

@@ -50,7 +50,15 @@ def _timestep(text: str) -> float | str:
         raise argparse.ArgumentTypeError(f"{text!r} is neither a time in s nor 'auto'") from None
 
 
+def _use_lmp(args) -> None:
+    """The LAMMPS command --lmp (and, for a pipeline step, --lmp-config) chose, for this
+    process (analysis.engines.lammps.installation.use)."""
+    from analysis.engines.lammps import installation
+    installation.use(args.lmp, getattr(args, "lmp_config", None))
+
+
 def _simulate(args):
+    _use_lmp(args)
     print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
                                     integrator=args.integrator, tolerance=args.tolerance,
                                     signals_only=args.signals_only, keep_dumps=args.keep_dumps,
@@ -60,6 +68,7 @@ def _simulate(args):
 
 
 def _run_both(args):
+    _use_lmp(args)
     from analysis.measure.compare import describe_both
     summary = steps.run(args.scene, args.out, args.timestep, args.duration, args.max_hours,
                         args.tolerance, args.max_output_gb, args.accept_inaccurate)
@@ -77,6 +86,7 @@ def _reference_run(args):
 
 
 def _lammps_run(args):
+    _use_lmp(args)
     print(json.dumps(steps.lammps_run(args.scene, args.out, args.results, args.keep_dumps)))
 
 
@@ -86,10 +96,12 @@ def _integrate(args):
 
 
 def _render(args):
+    _use_lmp(args)
     steps.render(args.scene, args.out, **_run_options(args))
 
 
 def _run_lammps(args):
+    _use_lmp(args)
     steps.run_lammps(args.workdir)
 
 
@@ -120,6 +132,7 @@ def _summary_figures(args):
 
 
 def _ensembles(args):
+    _use_lmp(args)
     steps.ensembles(args.results, args.scenes, args.config, args.out_dir)
 
 
@@ -140,6 +153,7 @@ def _design_rank(args):
 
 
 def _design_ensemble(args):
+    _use_lmp(args)
     steps.design_ensemble(args.scene, args.config, args.loading, args.out)
 
 
@@ -152,6 +166,7 @@ def _report(args):
 
 
 def _accuracy_scene(args):
+    _use_lmp(args)
     steps.accuracy_scene(args.scene, args.config, args.out_csv, args.out_json)
 
 
@@ -259,6 +274,20 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
         c.set_defaults(func=func)
         return c
 
+    def lammps_command(c, config=True):
+        """--lmp (and, for a pipeline step, --lmp-config): the LAMMPS command to run."""
+        c.add_argument("--lmp", metavar="CMD",
+                       help="the LAMMPS to run: a command line, split as a shell would, which "
+                            "may start with its MPI launcher (e.g. 'mpirun -np 4 lmp'); it "
+                            f"takes precedence over {paths.LMP_VARIABLE} and the pipeline "
+                            "configuration's lammps.command (default: those, else the lammps "
+                            "wheel's lmp)")
+        if config:
+            c.add_argument("--lmp-config", metavar="CMD",
+                           help="the pipeline configuration's lammps.command (the rule files "
+                                f"pass it): used when neither --lmp nor {paths.LMP_VARIABLE} "
+                                "is given (default: none)")
+
     def integrator(c, help):
         c.add_argument("--integrator", choices=INTEGRATORS, default="verlet",
                        help=f"time integrator: verlet (velocity Verlet, as LAMMPS' fix nve), "
@@ -294,6 +323,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                            "all of it is written)")
     tolerance(both)
     max_hours(both, "refuse the runs if either engine's is estimated to take longer, in hours")
+    lammps_command(both, config=False)
     sim = command("simulate", _simulate, "run one scene in one engine, write signals and summary",
                   run_options=True, auto=True, where=sub)
     sim.add_argument("--engine", choices=ENGINES, default="reference",
@@ -308,6 +338,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                           "follows the output, not the chain's length)")
     sim.add_argument("--keep-dumps", action="store_true", help=KEEP_DUMPS)
     max_hours(sim)
+    lammps_command(sim, config=False)
     plot = command("plot", _plot, "draw the force stack and space-time map of a folder "
                    "simulate or run wrote, into its figures/", scene=False, where=sub)
     plot.add_argument("folder", metavar="DIR",
@@ -353,18 +384,21 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                      help="also write the scene's comparison and figures, from its reference "
                           "runs under this results root (default: not written)")
     lmp.add_argument("--keep-dumps", action="store_true", help=KEEP_DUMPS)
+    lammps_command(lmp)
     integ = command("integrate", _integrate, "reference integrator: scene -> trajectory.npz",
                     run_options=True)
     integ.add_argument("--out", required=True, metavar="FILE", help="trajectory file (.npz)")
     integrator(integ, "")
     integ.add_argument("--perturb", type=float, default=0.0, metavar="REL",
                        help="scale the striker's speed by 1 + REL, the predictability check")
-    command("render", _render, "write the LAMMPS input and data files",
-            run_options=True).add_argument("--out", required=True, metavar="DIR",
-                                           help="LAMMPS work folder: in.lammps, chain.data")
-    command("run-lammps", _run_lammps, "run lmp in a rendered work folder",
-            scene=False).add_argument("workdir", metavar="DIR",
-                                      help="LAMMPS work folder written by render")
+    ren = command("render", _render, "write the LAMMPS input and data files, in the syntax of "
+                  "the LAMMPS --lmp chooses", run_options=True)
+    ren.add_argument("--out", required=True, metavar="DIR",
+                     help="LAMMPS work folder: in.lammps, chain.data")
+    lammps_command(ren)
+    rl = command("run-lammps", _run_lammps, "run lmp in a rendered work folder", scene=False)
+    rl.add_argument("workdir", metavar="DIR", help="LAMMPS work folder written by render")
+    lammps_command(rl)
     parse = command("parse", _parse, "LAMMPS dumps -> trajectory.npz", run_options=True)
     parse.add_argument("workdir", metavar="DIR", help="LAMMPS work folder after run-lammps")
     parse.add_argument("--out", required=True, metavar="FILE", help="trajectory file (.npz)")
@@ -427,6 +461,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                      help="the ensembles' configuration (YAML)")
     ens.add_argument("--out-dir", required=True, metavar="DIR",
                      help="folder for ensembles.json and the bands figure")
+    lammps_command(ens)
     ct = command("claims-timestep", _claims_timestep, "every claim at its scenes' timesteps and "
                  "at half of them (reference): how much each owes to the timestep", scene=False)
     scene_names(ct)
@@ -467,6 +502,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     design_config(des)
     des.add_argument("--loading", required=True, help="the loading (one with an ensemble)")
     des.add_argument("--out", required=True, metavar="FILE", help="the realisations' JSON")
+    lammps_command(des)
     des = command("design", _design, "the design study's verdict: the written scenes' runs "
                   "in both engines ranked against the yardsticks (ranking.csv, design.json, "
                   "the space-time figure)", scene=False)
@@ -484,6 +520,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                      help="the scene's runs, one row each (CSV)")
     acc.add_argument("--out-json", required=True, metavar="FILE",
                      help="the scene's converged answer (JSON)")
+    lammps_command(acc)
     accs = command("accuracy", _accuracy, "accuracy study across scenes: table, error model, "
                    "figures", scene=False)
     scene_names(accs)

@@ -47,6 +47,8 @@ INSTALLED = (PACKAGE / "inputs").is_dir()
 DATA = PACKAGE if INSTALLED else REPO
 PACKAGED_INPUTS = DATA / "inputs"
 INPUTS_VARIABLE = "GRANULAR_CONTAINERS_INPUTS"
+# The environment variable naming the LAMMPS command to run (analysis.engines.lammps.installation).
+LMP_VARIABLE = "GRANULAR_CONTAINERS_LMP"
 INPUTS = Path(os.environ.get(INPUTS_VARIABLE) or PACKAGED_INPUTS).absolute()
 SCHEMAS = INPUTS / "schemas"
 MATERIALS = INPUTS / "materials.yaml"

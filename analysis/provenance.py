@@ -66,9 +66,15 @@ def sha256(path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def record(*inputs) -> dict:
-    """The provenance of an output computed from these input files."""
-    return {"code": code_version(), "versions": tool_versions(),
-            "inputs": {str(p): sha256(p) for p in inputs if p is not None and Path(p).is_file()},
-            "command": " ".join(sys.argv),
-            "date_utc": datetime.now(UTC).isoformat(timespec="seconds")}
+def record(*inputs, lammps: dict | None = None) -> dict:
+    """The provenance of an output computed from these input files; lammps, the record of the
+    LAMMPS that ran (analysis.engines.lammps.installation: command, resolved path, version,
+    where the choice came from), under the key ``lammps`` when given (``versions`` names the
+    installed lammps wheel, which need not be the LAMMPS that ran)."""
+    found = {"code": code_version(), "versions": tool_versions(),
+             "inputs": {str(p): sha256(p) for p in inputs if p is not None and Path(p).is_file()},
+             "command": " ".join(sys.argv),
+             "date_utc": datetime.now(UTC).isoformat(timespec="seconds")}
+    if lammps is not None:
+        found["lammps"] = lammps
+    return found

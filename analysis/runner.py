@@ -4,6 +4,7 @@ the pipeline's steps and the studies run a scene through.
     load_scene     : a scene file, with the run's timestep or duration overridden
     checked_model  : the model, once the output, cost, memory and timestep guards accept it
     run_engine     : a model's trajectory in the reference integrator or LAMMPS (health-checked)
+    lammps_installation, lammps_record : the LAMMPS this process runs (checked), its provenance
     reference_signals : a reference run reduced to its signals as it goes
     predictability_horizon, warnings_of (with arrival_warnings), auto_scene (--timestep auto)
     simulate       : all of it: load, guard, build, run, horizon, warnings, summary
@@ -179,7 +180,10 @@ def reference_signals(model, check: bool = True, integrator: str = "verlet"):
 
 
 def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = False):
-    """Render, run and parse LAMMPS in workdir; the finished run checked by health. The dumps
+    """Render, run and parse LAMMPS in workdir, in the LAMMPS chosen for this process
+    (analysis.engines.lammps.installation: refused in one line, InputError, before anything
+    is written if it cannot run the inputs; rendered in its version's syntax); the finished
+    run checked by health. The dumps
     are deleted once read unless keep_dumps (the trajectory holds every number they do).
     Progress bars on a terminal (lmp's steps from its thermo output, then the dumps' frames),
     and a line on stderr for each part."""
@@ -189,7 +193,7 @@ def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = Fal
     from analysis.engines.lammps import dumps, render, run
     from analysis.measure import health
     steps = model.scene.run.steps
-    render.render(model, workdir)
+    render.render(model, workdir, syntax=lammps_installation().syntax)
     with progress.bar(steps, f"lammps {model.scene.name}", "step") as shown:
         run.run(workdir, on_step=lambda step: shown.update(step - shown.n))
     log = Path(workdir) / paths.LAMMPS_LOG
@@ -318,6 +322,19 @@ def auto_scene(scene, tolerance: float, integrator: str, max_hours: float = MAX_
 
 
 
+def lammps_installation():
+    """The LAMMPS this process runs (analysis.engines.lammps.installation.current): a command
+    that cannot run the inputs is refused here (InputError, one line naming it)."""
+    from analysis.engines.lammps import installation
+    return installation.current()
+
+
+def lammps_record() -> dict:
+    """What the provenance says of the LAMMPS this process runs: its command, resolved path,
+    version and where the choice came from."""
+    return lammps_installation().record()
+
+
 def lammps_in_scratch(model):
     """One LAMMPS run of a model in a scratch folder of its own, removed afterwards."""
     return run_engine(model, "lammps")
@@ -340,6 +357,8 @@ def prepare(scene, engine: str = "reference", timestep=None, duration=None,
     elif (timestep is not None and not auto) or duration is not None:
         scene = scene.with_run(timestep=None if auto else timestep, duration=duration)
     check_integrator(engine, integrator, scene.path)
+    if engine == "lammps":
+        lammps_installation()  # refused before any guard's estimate or run
     if signals_only and (engine != "reference" or integrator == "adaptive"):
         raise InputError(scene.path, "--signals-only", "only the reference's fixed-step "
                          "integrators reduce a run to its signals as it goes",

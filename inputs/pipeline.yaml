@@ -14,3 +14,6 @@ cost_sizes: [32, 100, 1000, 10000, 100000]
 # LAMMPS' raw dumps are deleted once read into trajectory.npz (which holds every number they
 # do); true keeps them in results/<scene>/lammps/run/ (about 245 MB for the paper's scenes).
 keep_dumps: false
+# The LAMMPS to run (default: the lammps wheel's lmp in .venv/): a command line, which may
+# start with its MPI launcher; --lmp and GRANULAR_CONTAINERS_LMP take precedence (docs/formats.md).
+# lammps: {command: "mpirun -np 4 /opt/lammps/bin/lmp"}

@@ -22,6 +22,8 @@ rule accuracy_scene:
     output:
         rows=paths.accuracy_scene(R, "{scene}", "csv"),
         converged=paths.accuracy_scene(R, "{scene}", "json"),
+    params:
+        lmp=LMP,
     log:
         paths.log(R, "accuracy_scene", "{scene}"),
     conda:
@@ -30,7 +32,7 @@ rule accuracy_scene:
         runtime=30,
     shell:
         "python -m analysis accuracy-scene {input.scene} --config {input.config}"
-        " --out-csv {output.rows} --out-json {output.converged} > {log} 2>&1"
+        " --out-csv {output.rows} --out-json {output.converged} {params.lmp} > {log} 2>&1"
 
 
 rule cost_scaling:

@@ -1,10 +1,19 @@
 # Shared by the rules: the figures to make, the environment, a scene's file, captions.
 
+import shlex
+
 from analysis.captions import caption as figure_caption
 from analysis.engines import ENGINES
 from analysis.pipeline.dependencies import module_files, step_files
 from analysis.plots.captions import SCENE_FIGURES, scene_caption
 from analysis.setup.scenes import load as load_scene
+
+# The LAMMPS command of the configuration (lammps.command), passed to every step that runs
+# LAMMPS as --lmp-config: --lmp and GRANULAR_CONTAINERS_LMP take precedence over it in the step
+# (analysis.engines.lammps.installation). A changed command changes the rules' params, so
+# Snakemake reruns their jobs; a changed environment variable does not.
+LMP_CONFIG = config.get("lammps", {}).get("command")
+LMP = f"--lmp-config {shlex.quote(LMP_CONFIG)}" if LMP_CONFIG else ""
 
 # A figure across scenes is made when a selected scene lists it.
 SUMMARY_PNGS = [str(paths.summary_figure(R, name, "png")) for name in FIGURE_SCENES]

@@ -54,13 +54,14 @@ if DESIGN_JOBS:
             paths.design_ensemble(R, "{scene}"),
         params:
             loading=lambda w: design.loading_of(w.scene),
+            lmp=LMP,
         log:
             paths.log(R, "design_ensemble", "{scene}"),
         conda:
             ENV
         shell:
             "python -m analysis design-ensemble {input.scene} --config {input.config}"
-            " --loading {params.loading} --out {output} > {log} 2>&1"
+            " --loading {params.loading} --out {output} {params.lmp} > {log} 2>&1"
 
 
     rule design:

@@ -20,6 +20,7 @@ rule ensembles:
     params:
         scenes=SCENES,
         out=subpath(output.record, parent=True),
+        lmp=LMP,
     threads: 2
     log:
         paths.log(R, "ensembles"),
@@ -27,4 +28,4 @@ rule ensembles:
         ENV
     shell:
         "python -m analysis ensembles --results results --scenes {params.scenes}"
-        " --config {input.config} --out-dir {params.out} > {log} 2>&1"
+        " --config {input.config} --out-dir {params.out} {params.lmp} > {log} 2>&1"

@@ -47,6 +47,7 @@ rule lammps_run:
     params:
         out=subpath(output.trajectory, parent=True),
         keep="--keep-dumps" if config.get("keep_dumps", False) else "",
+        lmp=LMP,
     log:
         paths.log(R, "lammps", "{scene}"),
     conda:
@@ -55,7 +56,7 @@ rule lammps_run:
         runtime=30,
     shell:
         "python -m analysis lammps-run {input.scene} --out {params.out} --results results"
-        " {params.keep} > {log} 2>&1"
+        " {params.keep} {params.lmp} > {log} 2>&1"
 
 
 rule scene_figures:

@@ -197,12 +197,12 @@ def measure_lammps(scene: Scene, workdir, ranks: int = 1, dumps: bool = True,
     """Render and run the scene in LAMMPS in workdir on ranks MPI ranks (dumps=False: no
     dumps, a timing run only); parse=True also reads the dumps into a Trajectory and times it."""
     from analysis.engines.lammps import dumps as reader
-    from analysis.engines.lammps import render, run
+    from analysis.engines.lammps import installation, render, run
     from analysis.model import chain
     workdir = Path(workdir)
     start = time.perf_counter()
     model = chain.build(scene)
-    render.render(model, workdir, dumps=dumps)
+    render.render(model, workdir, dumps=dumps, syntax=installation.current().syntax)
     render_s = time.perf_counter() - start
     watch = _PeakTree()
     watch.start()

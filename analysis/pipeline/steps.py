@@ -40,22 +40,25 @@ def save_trajectory(traj, path) -> None:
 
 
 def write_signals(model, traj, out, extra: dict | None = None, table=None,
-                  columns: list[str] | None = None, signals_file: bool = True) -> dict:
+                  columns: list[str] | None = None, signals_file: bool = True,
+                  lammps: dict | None = None) -> dict:
     """Write out/summary.json (with extra keys) and out/signals.csv (only those columns, if
     given; none without signals_file) from a trajectory (and its signals table, if already
-    computed); return the summary."""
+    computed); return the summary. lammps: as write_summary's."""
     from analysis.measure import observables
     table = observables.signals(model, traj) if table is None else table
     return write_summary(model, {**observables.summary(model, traj, table), **(extra or {})},
-                         out, table if signals_file else None, columns)
+                         out, table if signals_file else None, columns, lammps)
 
 
-def write_summary(model, summary: dict, out, table=None, columns: list[str] | None = None
-                  ) -> dict:
-    """Write out/summary.json (the summary with its provenance) and, given the signals table,
+def write_summary(model, summary: dict, out, table=None, columns: list[str] | None = None,
+                  lammps: dict | None = None) -> dict:
+    """Write out/summary.json (the summary with its provenance, naming the LAMMPS that ran
+    if lammps gives its record, runner.lammps_record) and, given the signals table,
     out/signals.csv (only those columns, if given); return the summary written."""
     from analysis import provenance
-    summary = {**summary, "provenance": provenance.record(model.scene.path, paths.MATERIALS)}
+    summary = {**summary, "provenance": provenance.record(model.scene.path, paths.MATERIALS,
+                                                          lammps=lammps)}
     if table is not None:
         kept = table if columns is None else table[columns]
         atomic_write(paths.signals_in(out), lambda p: write_table(kept, p))
@@ -108,22 +111,23 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
     model, chosen = runner.prepare(Path(scene_path).absolute(), engine, timestep, duration,
                                    max_hours, integrator, tolerance, signals_only, max_output_gb,
                                    accept_inaccurate)
+    lammps = runner.lammps_record() if engine == "lammps" else None
     with staged_dir(output_folder(out)) as tmp:
         run = runner.run(model, engine, tmp / "run", chosen, integrator, signals_only,
                          keep_dumps)
-        summary = write_simulated(run, tmp)
+        summary = write_simulated(run, tmp, lammps)
     for line in run.warnings:
         print(f"warning: {model.scene.path}: {line}", file=sys.stderr)
     return summary
 
 
-def write_simulated(run, folder) -> dict:
+def write_simulated(run, folder, lammps: dict | None = None) -> dict:
     """A checked run's folder, as simulate writes it: trajectory.npz (if the run kept it),
-    signals.csv and summary.json (LAMMPS' files are already in folder/run/); return the
-    summary."""
+    signals.csv and summary.json (LAMMPS' files are already in folder/run/; lammps: the
+    record of the LAMMPS that ran, for the provenance); return the summary."""
     if run.trajectory is not None:
         save_trajectory(run.trajectory, paths.trajectory_in(folder))
-    return write_summary(run.model, run.summary, folder, run.signals)
+    return write_summary(run.model, run.summary, folder, run.signals, lammps=lammps)
 
 
 def run(scene_path, out, timestep=None, duration=None, max_hours: float = MAX_HOURS,
@@ -140,18 +144,21 @@ def run(scene_path, out, timestep=None, duration=None, max_hours: float = MAX_HO
     model, chosen = runner.prepare_both(Path(scene_path).absolute(), timestep, duration,
                                         max_hours, tolerance, max_output_gb,
                                         accept_inaccurate)  # as simulate's
+    record = runner.lammps_record()
     with staged_dir(output_folder(out)) as tmp:
         reference, lammps, twin = runner.run_both(
             model, paths.engine_in(tmp, "lammps") / "run", chosen)
         for engine, made in (("reference", reference), ("lammps", lammps)):
-            write_simulated(made, paths.engine_in(tmp, engine))
+            write_simulated(made, paths.engine_in(tmp, engine),
+                            record if engine == "lammps" else None)
         comparison = engines.compare(lammps.signals, reference.signals, twin, lammps.summary,
                                      reference.summary)
-        comparison["provenance"] = provenance.record(model.scene.path, paths.MATERIALS)
+        comparison["provenance"] = provenance.record(model.scene.path, paths.MATERIALS,
+                                                     lammps=record)
         write_json(paths.comparison_in(tmp), comparison)
         plot(tmp, model.scene.path)
         summary = write_summary(model, runner.both_summary(reference, lammps, comparison,
-                                                           chosen), tmp)
+                                                           chosen), tmp, lammps=record)
     return summary
 
 
@@ -180,15 +187,16 @@ def _saved(model, traj, folder: Path):
     return observables.signals(model, traj)
 
 
-def _write_run(model, folder, engine_run) -> dict:
+def _write_run(model, folder, engine_run, lammps=None) -> dict:
     """A pipeline run folder, staged: trajectory.npz and summary.json (no signals.csv: the
     signals are a function of the trajectory, computed where they are read, see
-    analysis.measure.results.run_signals). engine_run(tmp) gives the trajectory."""
+    analysis.measure.results.run_signals). engine_run(tmp) gives the trajectory; lammps(),
+    if given, the record of the LAMMPS that ran (runner.lammps_record)."""
     from analysis.files import staged_dir
     with staged_dir(output_folder(folder)) as tmp:
         traj = engine_run(tmp)
         return write_signals(model, traj, tmp, table=_saved(model, traj, tmp),
-                             signals_file=False)
+                             signals_file=False, lammps=None if lammps is None else lammps())
 
 
 def reference_run(scene_path, out, twin_out=None) -> dict:
@@ -222,7 +230,8 @@ def lammps_run(scene_path, out, results=None, keep_dumps: bool = False) -> dict:
     reference runs), then the scene's comparison (compare_scene), in the same process."""
     model = runner.checked_model(runner.load_scene(scene_path), "lammps")
     summary = _write_run(model, out, lambda tmp: runner.run_lammps_engine(model, tmp / "run",
-                                                                   keep_dumps=keep_dumps))
+                                                                   keep_dumps=keep_dumps),
+                         runner.lammps_record)
     if results is not None:
         compare_scene(scene_path, results)
     return summary
@@ -241,9 +250,12 @@ def integrate(scene_path, out, perturb: float = 0.0, timestep=None, duration=Non
 
 
 def render(scene_path, out, timestep=None, duration=None) -> None:
+    """The LAMMPS input and data files of a scene, in the syntax of the LAMMPS chosen for
+    this process (runner.lammps_installation)."""
     from analysis.engines.lammps import render as lammps_input
     scene = runner.load_scene(scene_path, timestep, duration)
-    lammps_input.render(runner.checked_model(scene, "lammps"), out)
+    lammps_input.render(runner.checked_model(scene, "lammps"), out,
+                        syntax=runner.lammps_installation().syntax)
 
 
 def run_lammps(workdir) -> None:

@@ -17,7 +17,7 @@ guard = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(guard)
 
 # The markers of tests that belong in tests/integration/ (pyproject.toml describes them).
-INTEGRATION_MARKERS = {"lammps", "pipeline", "slurm", "slow"}
+INTEGRATION_MARKERS = {"lammps", "lammps_system", "pipeline", "slurm", "slow"}
 
 
 def integration_markers(node) -> set[str]:

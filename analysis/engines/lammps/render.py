@@ -17,7 +17,7 @@ import math
 from pathlib import Path
 
 from analysis import paths, templating
-from analysis.engines.lammps import WALL_FIX, WALL_MAX_TAG
+from analysis.engines.lammps import WALL_FIX, WALL_MAX_TAG, installation
 from analysis.files import write_text
 from analysis.model import hertz
 from analysis.model.chain import ChainModel
@@ -182,10 +182,11 @@ def thermo_context(model: ChainModel, lines: int = THERMO_LINES) -> dict:
             "contacts": model.n_bodies - 1, "max_contacts": ELASTIC_MAX_CONTACTS}
 
 
-def context(model: ChainModel, dumps: bool = True) -> dict:
-    """Everything chain.lmp.j2 and chain.data.j2 need, from the model alone. dumps=False
-    leaves the per-atom and per-contact dumps out (for timing LAMMPS without its output:
-    such a run cannot be parsed into a Trajectory)."""
+def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None) -> dict:
+    """Everything chain.lmp.j2 and chain.data.j2 need, from the model and the syntax of the
+    LAMMPS that will run it (installation.syntax: its version-dependent keywords; None: the
+    newest, the wheel's). dumps=False leaves the per-atom and per-contact dumps out (for
+    timing LAMMPS without its output: such a run cannot be parsed into a Trajectory)."""
     scene = model.scene
     body_type, types, pairs = _types_context(model)
     names = ["striker"] + [f"bead {b}" for b in range(1, model.n_bodies)]
@@ -198,6 +199,7 @@ def context(model: ChainModel, dumps: bool = True) -> dict:
     width = float(diameter.max())
     return {
         "template": "chain.lmp.j2", "scene_name": scene.name, "scene_path": scene.path,
+        "lammps": installation.syntax() if syntax is None else syntax,
         "description": " ".join(scene.description.split()) or "(no description)",
         "data_file": paths.LAMMPS_DATA,
         "types": types, "type_pairs": pairs,
@@ -219,10 +221,12 @@ def context(model: ChainModel, dumps: bool = True) -> dict:
     }
 
 
-def render(model: ChainModel, workdir: Path, dumps: bool = True) -> Path:
-    """Write the input and data files for the model into workdir; return the input's path."""
+def render(model: ChainModel, workdir: Path, dumps: bool = True, syntax: dict | None = None
+           ) -> Path:
+    """Write the input and data files for the model into workdir, in the syntax of the LAMMPS
+    that will run them (context); return the input's path."""
     workdir = Path(workdir)
-    ctx = context(model, dumps)
+    ctx = context(model, dumps, syntax)
     write_text(workdir / paths.LAMMPS_DATA, templating.render("chain.data.j2", ctx))
     write_text(workdir / paths.LAMMPS_INPUT, templating.render("chain.lmp.j2", ctx))
     return workdir / paths.LAMMPS_INPUT

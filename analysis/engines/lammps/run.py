@@ -1,15 +1,16 @@
 """Running lmp on a rendered work folder.
 
-LAMMPS runs as the ``lmp`` executable of the pip wheel (lammps[mpi]) in the same environment
-as Python (its binary, with the MPICH library path its launcher script would set: _wheel_binary);
-on several MPI ranks through the ``mpiexec`` of the wheel's MPICH (beside python). It ends
-with the driver, however the driver ends (_dies_with, _end). Its log stays beside the outputs; a failure
-surfaces LAMMPS' own ERROR line.
+LAMMPS runs as the command installation.chosen() gives: a user's (--lmp,
+GRANULAR_CONTAINERS_LMP, the pipeline configuration), launcher and all, or the ``lmp`` of the
+pip wheel (lammps[mpi]) in the same environment as Python (its binary, with the MPICH library
+path its launcher script would set), the latter also on several MPI ranks through the
+``mpiexec`` of the wheel's MPICH (beside python). It ends with the driver, however the driver
+ends (_dies_with, _end). Its log stays beside the outputs; a failure surfaces LAMMPS' own
+ERROR line.
 """
 
 import ctypes
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -17,71 +18,35 @@ from collections.abc import Callable
 from pathlib import Path
 
 from analysis import paths
-from analysis.engines.lammps import thermo_rows
+from analysis.engines.lammps import installation, thermo_rows
 from analysis.errors import EngineError
-
-
-def _program(name: str, fix: str) -> str:
-    """name beside the Python interpreter (this environment's wheels), else on PATH."""
-    beside = Path(sys.executable).parent / name
-    found = str(beside) if beside.exists() else shutil.which(name)
-    if not found:
-        raise EngineError(f"'{name}' not found beside the Python interpreter or on PATH; "
-                          f"fix: {fix}")
-    return found
-
-
-def _wheel_binary(script: str) -> tuple[str, dict[str, str]] | None:
-    """The wheel's lmp binary and its environment, when script is the wheel's bin/lmp.
-
-    That script is Python that runs lammps/lmp with subprocess.call after adding MPICH's
-    library folder to LD_LIBRARY_PATH (lammps.executable): a parent-death signal (_dies_with)
-    would end the script and leave the binary running, orphaned. So the binary runs
-    directly, with the same environment; with LAMMPS plugins installed (the script also
-    sets their path), None: the script runs."""
-    from importlib import metadata
-    try:
-        with open(script, "rb") as f:
-            if b"lammps.executable" not in f.read(4096):
-                return None
-        if list(metadata.entry_points(group="lammps.plugins")):
-            return None
-        binary = next(p.locate() for p in metadata.files("lammps") or ()
-                      if str(p) == "lammps/lmp")
-        mpi = [p.locate().parent for p in metadata.files("mpich") or ()
-               if "libmpi.so" in str(p)]
-    except (OSError, StopIteration, metadata.PackageNotFoundError):
-        return None
-    if not Path(binary).is_file():
-        return None
-    env = dict(os.environ)
-    if mpi:
-        env["LD_LIBRARY_PATH"] = os.pathsep.join(
-            [v for v in (env.get("LD_LIBRARY_PATH"), str(mpi[0])) if v])
-    return str(binary), env
-
-
-def _lmp() -> tuple[str, dict[str, str] | None]:
-    """The lmp to start and its environment (None: the driver's own)."""
-    found = _program("lmp", "run 'make test' to build .venv/ with lammps[mpi]")
-    return _wheel_binary(found) or (found, None)
 
 
 def executable() -> str:
     """The lmp of this environment's lammps wheel (its binary), else lmp on PATH."""
-    return _lmp()[0]
+    return installation.wheel_lmp()[0]
 
 
 def mpiexec() -> str:
     """The mpiexec of this environment's MPICH, else mpiexec on PATH."""
-    return _program("mpiexec", "run 'make test' to build .venv/ with lammps[mpi], or use ranks=1")
+    return installation.program("mpiexec", "run 'make test' to build .venv/ with lammps[mpi], "
+                                "or use ranks=1")
 
 
-def command(ranks: int = 1) -> list[str]:
-    """The command line that runs the work folder's input on ranks MPI ranks."""
+def command(ranks: int = 1, choice: installation.Choice | None = None) -> list[str]:
+    """The command line that runs the work folder's input: the chosen LAMMPS command
+    (installation.chosen() if None) with the input, log and screen options appended. ranks > 1
+    runs the wheel's lmp on that many MPI ranks through the wheel's mpiexec; a command of the
+    user's own brings its launcher and ranks in its own line, so it takes ranks = 1 only."""
     if ranks < 1:
         raise EngineError(f"LAMMPS cannot run on {ranks} MPI ranks; fix: give ranks >= 1")
-    lmp = [_lmp()[0], "-in", paths.LAMMPS_INPUT, "-log", paths.LAMMPS_LOG, "-screen", "none",
+    choice = choice or installation.chosen()
+    if ranks > 1 and choice.source != "default":
+        raise EngineError(f"ranks={ranks} runs the wheel's lmp through the wheel's mpiexec, not "
+                          f"the command {choice.text!r} ({choice.where}); fix: put the launcher "
+                          f"and ranks in that command (e.g. 'mpirun -np {ranks} lmp'), or use "
+                          "ranks=1")
+    lmp = [*choice.words, "-in", paths.LAMMPS_INPUT, "-log", paths.LAMMPS_LOG, "-screen", "none",
            "-nocite"]
     return lmp if ranks == 1 else [mpiexec(), "-n", str(ranks), *lmp]
 
@@ -138,8 +103,9 @@ def run(workdir: Path, ranks: int = 1, on_step: Callable[[int], None] | None = N
     its thermo output so far (its log is flushed at each thermo line)."""
     workdir = Path(workdir)
     log_path = workdir / paths.LAMMPS_LOG
-    cmd = command(ranks)
-    env = _lmp()[1]
+    choice = installation.chosen()
+    cmd = command(ranks, choice)
+    env = choice.env
     # Its own process group, ended with the driver: a killed or interrupted simulate must
     # not leave lmp (and the MPI processes it starts) running and writing dumps. An error
     # or Ctrl-C ends the group (_end); a SIGKILL of the driver, the parent-death signal.
