@@ -357,8 +357,6 @@ def prepare(scene, engine: str = "reference", timestep=None, duration=None,
     elif (timestep is not None and not auto) or duration is not None:
         scene = scene.with_run(timestep=None if auto else timestep, duration=duration)
     check_integrator(engine, integrator, scene.path)
-    if engine == "lammps":
-        lammps_installation()  # refused before any guard's estimate or run
     if signals_only and (engine != "reference" or integrator == "adaptive"):
         raise InputError(scene.path, "--signals-only", "only the reference's fixed-step "
                          "integrators reduce a run to its signals as it goes",
@@ -366,6 +364,8 @@ def prepare(scene, engine: str = "reference", timestep=None, duration=None,
     if tolerance is not None and not auto:
         raise InputError(scene.path, "--tolerance", "it applies to --timestep auto only",
                          "add --timestep auto, or drop --tolerance")
+    if engine == "lammps":
+        lammps_installation()  # refused before any guard's estimate or run
     chosen = {}
     if auto:
         scene, chosen = auto_scene(scene, TOLERANCE if tolerance is None else tolerance,

@@ -47,7 +47,9 @@ def predictability_horizon(reference: pd.DataFrame, perturbed: pd.DataFrame) -> 
     return float(t[max(first - 1, 0)]) if first < t.size else float(t[-1])
 
 
-def _wall_peak(table: pd.DataFrame, until: float) -> float:
+def wall_peak_until(table: pd.DataFrame, until: float) -> float:
+    """The sampled wall peak (N, observables.wall_peak) of a signals table up to a time (s):
+    a chaotic scene's is compared up to its predictability horizon."""
     return observables.wall_peak(table[table["time_s"] <= until])[0]
 
 
@@ -60,8 +62,8 @@ def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFra
         raise ValueError("the two runs were not sampled at the same times")
     end = float(reference["time_s"].iloc[-1])
     horizon = predictability_horizon(reference, perturbed)
-    peaks = {"lammps": _wall_peak(lammps, end), "reference": _wall_peak(reference, end)}
-    within = {"lammps": _wall_peak(lammps, horizon), "reference": _wall_peak(reference, horizon)}
+    peaks = {"lammps": wall_peak_until(lammps, end), "reference": wall_peak_until(reference, end)}
+    within = {"lammps": wall_peak_until(lammps, horizon), "reference": wall_peak_until(reference, horizon)}
     difference = abs(peaks["lammps"] - peaks["reference"]) / abs(peaks["reference"])
     difference_within = abs(within["lammps"] - within["reference"]) / abs(within["reference"])
     early = reference["time_s"] <= horizon

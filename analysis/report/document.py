@@ -117,6 +117,19 @@ def on_ensembles(rows: list[dict], record: dict | None) -> list[dict]:
     return out
 
 
+def lammps_ran(results, scenes: list[str]) -> list[dict]:
+    """The LAMMPS that ran the scenes, each once, as their LAMMPS summaries' provenance names
+    it (command, path, version, source); none for runs held in memory."""
+    found: list[dict] = []
+    if not hasattr(results, "root"):
+        return found
+    for scene in scenes:
+        record = results.summary(scene, "lammps").get("provenance", {}).get("lammps")
+        if record and record not in found:
+            found.append(record)
+    return found
+
+
 def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple[dict, list]:
     """The report template's context, and the claims rows (claims.json)."""
     comparisons = [results.comparison(s) for s in scenes]
@@ -142,6 +155,7 @@ def context(results, scenes: list[str], figures: list[Path], out: Path) -> tuple
                                  "title": "ensembles: the bands of the wall force and the "
                                           "trapped energy", "caption": caption("ensemble_bands")}},
         "provenance": provenance.record(*scene_files, paths.MATERIALS),
+        "lammps_ran": lammps_ran(results, scenes),
         "striker": {"drop_height_m": striker.drop_height or 0.0,
                     "velocity_m_s": striker.velocity},
         # the accuracy study's section, when the run source is a results folder that has it

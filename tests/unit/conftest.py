@@ -52,6 +52,15 @@ def _guarded_processes(tmp_path_factory):
 
 
 @pytest.fixture(autouse=True)
+def captured_lmp_help(monkeypatch):
+    """`lmp -h` answered by the wheel's captured output (tests/lmp_help/): code that asks which
+    LAMMPS runs (the render step, simulate --engine lammps before it runs) starts no lmp here."""
+    from analysis.engines.lammps import installation
+    text = (Path(__file__).parents[1] / "lmp_help" / "wheel_22Jul2025.txt").read_text()
+    monkeypatch.setattr(installation, "_help_text", lambda words, env: (0, text))
+
+
+@pytest.fixture(autouse=True)
 def unit_tier_guard(request, _guarded_processes):
     """Fails the test if it is marked for the integration tier or started what the guard
     refused (in its set-up, its call or its teardown)."""

@@ -48,6 +48,14 @@ def test_editing_the_lammps_template_replans_the_lammps_runs_and_no_reference_ru
     assert "lammps_run" in touched and "reference_run" not in touched
 
 
+def test_which_lammps_runs_is_code_of_the_steps_that_run_lammps_only():
+    """analysis/engines/lammps/installation.py (the chosen LAMMPS, its syntax) replans the
+    steps that run LAMMPS, and no reference run."""
+    touched = replanned("analysis/engines/lammps/installation.py")
+    assert {"lammps_run", "ensembles", "accuracy_scene", "design_ensemble"} <= touched
+    assert not touched & {"reference_run", "design_job", "report"}
+
+
 def test_a_module_named_like_a_step_is_not_that_step():
     """design_job imports the design space as `design` (the name of the step design): the
     verdict's modules, which only the step design runs, are not design_job's code."""

@@ -1,7 +1,8 @@
 """The LAMMPS engine in three steps, one module each: render (ChainModel -> input and data
-files), run (lmp in the work folder), dumps (dumps and log -> Trajectory). This file imports
-none of them, so each pipeline step depends on its own module only; it holds the names the
-rendered input and the dump reader share."""
+files), run (lmp in the work folder), dumps (dumps and log -> Trajectory); installation says
+which LAMMPS runs and which syntax its version takes (render and run ask it). This file
+imports none of them, so each pipeline step depends on its own module only; it holds the
+names the rendered input and the dump reader share."""
 
 WALL_FIX = "wall"                 # ID of the fix wall/gran in the rendered input
 WALL_COLUMN = f"f_{WALL_FIX}[4]"  # its per-atom contacts array, column 4: fz on the bead

@@ -113,8 +113,8 @@ def wheel_lmp() -> tuple[str, dict[str, str] | None]:
 class Choice:
     """The LAMMPS command chosen, before it is run: its words, where it came from (source:
     flag, env, config or default; where and key: how a one-line error names it, the option,
-    variable or file, then the command) and the environment it runs in (None: the
-    driver's)."""
+    variable or file, then the command, as in ``GRANULAR_CONTAINERS_LMP: /usr/bin/true: not
+    LAMMPS: ...; fix: ...``) and the environment it runs in (None: the driver's)."""
 
     words: tuple[str, ...]
     source: str
@@ -125,11 +125,6 @@ class Choice:
     @property
     def text(self) -> str:
         return shlex.join(self.words)
-
-    def refuse(self, problem: str, fix: str) -> InputError:
-        """The one-line error for this command: WHERE: KEY: PROBLEM; fix: FIX (e.g.
-        ``GRANULAR_CONTAINERS_LMP: /usr/bin/true: not LAMMPS: ...; fix: ...``)."""
-        return InputError(self.where, self.key, problem, fix)
 
 
 _selected: dict[str, str | None] = {"flag": None, "config": None}
@@ -161,16 +156,15 @@ def _located(source: str, where: str, key: str, line: str) -> Choice:
     or a program on PATH)."""
     fix = ("give a LAMMPS executable (a path, or a program on PATH), optionally after its "
            "launcher: e.g. 'mpirun -np 4 lmp'")
-    probe = Choice((), source, where, key)
     try:
         words = tuple(shlex.split(line))
     except ValueError as exc:
-        raise probe.refuse(f"not a command line: {exc}", fix) from None
+        raise InputError(where, key, f"not a command line: {exc}", fix) from None
     if not words:
-        raise probe.refuse("the command is empty", fix)
+        raise InputError(where, key, "the command is empty", fix)
     if shutil.which(words[0]) is None:
-        raise probe.refuse(f"{words[0]!r} is not an executable file nor a program on PATH",
-                           fix)
+        raise InputError(where, key, f"{words[0]!r} is not an executable file nor a program "
+                         "on PATH", fix)
     return Choice(words, source, where, key)
 
 
@@ -254,25 +248,27 @@ def describe(choice: Choice) -> Installation:
     fix = (f"give a LAMMPS executable of {OLDEST:%d %b %Y} or later with the "
            f"{', '.join(PACKAGES)} package (--lmp, {VARIABLE}, or {CONFIG_KEY} in "
            f"{CONFIG_FILE}), or none of them for the wheel's")
+    where, key = choice.where, choice.key
     try:
         status, text = _help_text(choice.words, None if choice.env is None
                                   else tuple(sorted(choice.env.items())))
     except subprocess.TimeoutExpired:
-        raise choice.refuse(f"its -h did not finish within {HELP_TIMEOUT_S:g} s", fix) from None
+        raise InputError(where, key, f"its -h did not finish within {HELP_TIMEOUT_S:g} s",
+                         fix) from None
     except OSError as exc:
-        raise choice.refuse(f"cannot be started: {exc.strerror}", fix) from None
+        raise InputError(where, key, f"cannot be started: {exc.strerror}", fix) from None
     version = parse_help(text)
     if version is None:
         last = (text.strip().splitlines() or ["(no output)"])[-1].strip()
-        raise choice.refuse(f"not LAMMPS: its -h printed no LAMMPS version line (exit "
-                            f"{status}; last line: {last[:120]!r})", fix)
+        raise InputError(where, key, f"not LAMMPS: its -h printed no LAMMPS version line "
+                         f"(exit {status}; last line: {last[:120]!r})", fix)
     if version.released < OLDEST:
-        raise choice.refuse(f"LAMMPS {version.text} is older than {OLDEST:%d %b %Y}, the "
-                            "oldest the rendered inputs run on", fix)
+        raise InputError(where, key, f"LAMMPS {version.text} is older than "
+                         f"{OLDEST:%d %b %Y}, the oldest the rendered inputs run on", fix)
     missing = [p for p in PACKAGES if p not in version.packages]
     if missing:
-        raise choice.refuse(f"LAMMPS {version.text} lacks the {', '.join(missing)} "
-                            "package (pair_style granular, fix wall/gran)", fix)
+        raise InputError(where, key, f"LAMMPS {version.text} lacks the {', '.join(missing)} "
+                         "package (pair_style granular, fix wall/gran)", fix)
     return Installation(choice, version, *_executable(choice.words))
 
 
