@@ -75,7 +75,7 @@ def _long_lammps_run(start, out):
     lmp = []
     while time.time() < deadline and not lmp:
         lmp = [c for c in psutil.Process(proc.pid).children(recursive=True)
-               if "lmp" in c.name()]
+               if "lmp" in c.name() and "-in" in c.cmdline()]  # the run's, not its `lmp -h`
         time.sleep(0.2)
     assert lmp, "lmp never started"
     return proc, lmp

@@ -164,8 +164,8 @@ def test_lammps_error_is_surfaced(make_model, tmp_path, monkeypatch):
     model = make_model()
     real_render = render.render
 
-    def broken_render(model, workdir):
-        path = real_render(model, workdir)
+    def broken_render(model, workdir, **options):
+        path = real_render(model, workdir, **options)
         path.write_text(path.read_text().replace("fix             integrate all nve",
                                                  "fix             integrate all nve/bogus"))
         return path

@@ -134,11 +134,13 @@ def _descendants(pid: int) -> list[psutil.Process]:
         return []
 
 
-def test_sigkill_of_simulate_ends_an_mpirun_line_and_its_ranks(debian_lmp, tmp_path):
-    """`mpirun -np 2 lmp` as the user's command: the driver's SIGKILL ends mpirun (the
-    parent-death signal), and Open MPI's mpirun takes its ranks down as it goes."""
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_sigkill_of_simulate_ends_the_users_lammps_and_its_helpers(debian_lmp, tmp_path, ranks):
+    """The user's command, its driver killed with SIGKILL: Debian's lmp alone (an Open MPI
+    singleton, which starts an orted of its own) ends by the parent-death signal and its
+    orted with it; `mpirun -np 2 lmp`: mpirun ends by that signal and takes its ranks down."""
     root = ["--allow-run-as-root"] if os.geteuid() == 0 else []  # Open MPI refuses root else
-    line = " ".join(["mpirun", *root, "-np", "2", debian_lmp])
+    line = debian_lmp if ranks == 1 else " ".join(["mpirun", *root, "-np", "2", debian_lmp])
     proc = subprocess.Popen([sys.executable, "-m", "analysis", "simulate",
                              str(paths.scene_file("uniform_steel_solitary")), "--engine", "lammps",
                              "--duration", "0.5", "--max-output-gb", "8", "--lmp", line,
@@ -146,20 +148,22 @@ def test_sigkill_of_simulate_ends_an_mpirun_line_and_its_ranks(debian_lmp, tmp_p
                             text=True)
     started: list[psutil.Process] = []
     try:
-        deadline, ranks = time.time() + 60, []
-        while time.time() < deadline and len(ranks) < 2:
-            ranks = [p for p in _descendants(proc.pid) if p.name() == Path(debian_lmp).name]
+        deadline, running = time.time() + 60, []
+        while time.time() < deadline and len(running) < ranks:
+            running = [p for p in _descendants(proc.pid) if p.name() == Path(debian_lmp).name
+                       and "-in" in p.cmdline()]  # the run's, not the `lmp -h` before it
             time.sleep(0.2)
-        assert len(ranks) == 2, f"two lmp ranks never ran: {proc.poll()} {_descendants(proc.pid)}"
+        assert len(running) == ranks, f"lmp never ran: {proc.poll()} {_descendants(proc.pid)}"
         time.sleep(1.0)  # past MPI_Init, into the run
-        started = _descendants(proc.pid)  # mpirun, its ranks (and any helper it started)
+        started = _descendants(proc.pid)  # lmp or mpirun, the ranks, any helper (orted)
+        names = sorted(p.name() for p in started)
         sent = time.perf_counter()
         proc.send_signal(signal.SIGKILL)
         proc.wait(5)
-        # 10 s: the kernel ends mpirun at once; Open MPI's ranks end when their mpirun does
+        # 10 s: the kernel ends lmp or mpirun at once; the ranks and orted end when they do
         gone, alive = psutil.wait_procs(started, timeout=10)
         assert not alive, f"still running {time.perf_counter() - sent:.1f} s after SIGKILL: {alive}"
-        print(f"mpirun and its ranks gone {time.perf_counter() - sent:.2f} s after SIGKILL")
+        print(f"{names} gone {time.perf_counter() - sent:.2f} s after SIGKILL")
     finally:  # a failed test must not leave a 5e7-step run loading the machine
         for p in [*started, *_descendants(proc.pid)]:
             try:
