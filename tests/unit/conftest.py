@@ -17,7 +17,7 @@ guard = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(guard)
 
 # The markers of tests that belong in tests/integration/ (pyproject.toml describes them).
-INTEGRATION_MARKERS = {"lammps", "pipeline", "slurm", "slow"}
+INTEGRATION_MARKERS = {"lammps", "lammps_system", "pipeline", "slurm", "slow"}
 
 
 def integration_markers(node) -> set[str]:
@@ -49,6 +49,15 @@ def _guarded_processes(tmp_path_factory):
         patch.setenv("PYTHONPATH", os.pathsep.join(
             [str(GUARD_DIR), *filter(None, [os.environ.get("PYTHONPATH")])]))
         yield refused
+
+
+@pytest.fixture(autouse=True)
+def captured_lmp_help(monkeypatch):
+    """`lmp -h` answered by the wheel's captured output (tests/lmp_help/): code that asks which
+    LAMMPS runs (the render step, simulate --engine lammps before it runs) starts no lmp here."""
+    from analysis.engines.lammps import installation
+    text = (Path(__file__).parents[1] / "lmp_help" / "wheel_22Jul2025.txt").read_text()
+    monkeypatch.setattr(installation, "_help_text", lambda words, env: (0, text))
 
 
 @pytest.fixture(autouse=True)
