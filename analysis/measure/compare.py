@@ -53,6 +53,14 @@ def wall_peak_until(table: pd.DataFrame, until: float) -> float:
     return observables.wall_peak(table[table["time_s"] <= until])[0]
 
 
+def relative_difference(a: float, b: float) -> float:
+    """|a - b| / |b|; 0 when both are 0 (a pulse that never reaches the wall gives both
+    wall peaks 0), infinite when only b is."""
+    if b == 0:
+        return 0.0 if a == 0 else float("inf")
+    return abs(a - b) / abs(b)
+
+
 def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFrame,
             lammps_summary: dict, reference_summary: dict) -> dict:
     """The comparison record of one scene (comparison.json): wall peaks over the whole run
@@ -64,8 +72,8 @@ def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFra
     horizon = predictability_horizon(reference, perturbed)
     peaks = {"lammps": wall_peak_until(lammps, end), "reference": wall_peak_until(reference, end)}
     within = {"lammps": wall_peak_until(lammps, horizon), "reference": wall_peak_until(reference, horizon)}
-    difference = abs(peaks["lammps"] - peaks["reference"]) / abs(peaks["reference"])
-    difference_within = abs(within["lammps"] - within["reference"]) / abs(within["reference"])
+    difference = relative_difference(peaks["lammps"], peaks["reference"])
+    difference_within = relative_difference(within["lammps"], within["reference"])
     early = reference["time_s"] <= horizon
     return {
         "scene": reference_summary["scene"],

@@ -89,6 +89,7 @@ def _long_lammps_run(start, out):
     """A started long LAMMPS simulate, and its lmp processes once they run."""
     proc = start(out, "--engine", "lammps", "--duration", "0.5",  # 5e7 steps
                  "--max-output-gb", "8")  # 4.6 GB estimated (dumps): allowed, lmp is killed first
+
     def running_lmp():  # the run's lmp, not its `lmp -h`
         return [c for c in psutil.Process(proc.pid).children(recursive=True)
                 if "lmp" in c.name() and "-in" in c.cmdline()]

@@ -68,3 +68,12 @@ def test_contact_matrix_refuses_a_contact_between_non_neighbours():
     rows = pd.DataFrame({"step": [0], "atom_1": [1], "atom_2": [3], "force_N": [1.0]})
     with pytest.raises(EngineError, match="not neighbours"):
         contact_matrix(rows, np.array([0]), n_bodies=3)
+
+
+def test_relative_difference_of_wall_peaks_that_never_rose():
+    """A pulse that never reaches the wall gives both engines a wall peak of 0: they agree
+    (0), where a division by the reference's peak would fail."""
+    from analysis.measure.compare import relative_difference
+    assert relative_difference(0.0, 0.0) == 0.0
+    assert relative_difference(1.0, 0.0) == float("inf")
+    assert relative_difference(1.5, 2.0) == 0.25  # |a - b| / |b|, exact in binary
