@@ -73,7 +73,6 @@ def test_contact_matrix_refuses_a_contact_between_non_neighbours():
 def test_relative_difference_of_wall_peaks_that_never_rose():
     """A pulse that never reaches the wall gives both engines a wall peak of 0: they agree
     (0), where a division by the reference's peak would fail."""
-    from analysis.measure.compare import relative_difference
-    assert relative_difference(0.0, 0.0) == 0.0
-    assert relative_difference(1.0, 0.0) == float("inf")
-    assert relative_difference(1.5, 2.0) == 0.25  # |a - b| / |b|, exact in binary
+    assert compare.relative_difference(0.0, 0.0) == 0.0
+    assert compare.relative_difference(1.0, 0.0) == float("inf")
+    assert compare.relative_difference(1.5, 2.0) == 0.25  # |a - b| / |b|, exact in binary
