@@ -32,7 +32,7 @@ DESCRIPTION = ("Granular containers (Daraio et al., PRL 96, 058002, 2006): simul
                "interrupted.")
 STEP_HELP = "the pipeline's steps, one per Snakemake rule, and single steps to run by hand"
 KEEP_DUMPS = ("LAMMPS: keep its dump files in run/ (by default they are deleted once read "
-              "into trajectory.npz, which holds every number they do)")
+              "into trajectory.h5md, which holds every number they do)")
 RECORD_MODULES = "ANALYSIS_RECORD_MODULES"  # folder: each command writes the modules it imported
 
 
@@ -300,7 +300,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                      help="reference: the numba integrator; lammps: LAMMPS' lmp")
     integrator(sim, "; LAMMPS: verlet only")
     sim.add_argument("--out", required=True, metavar="DIR",
-                     help="output folder: signals.csv, summary.json, trajectory.npz (replaced "
+                     help="output folder: signals.csv, summary.json, trajectory.h5md (replaced "
                           "only once the run is complete)")
     tolerance(sim)
     sim.add_argument("--signals-only", action="store_true",
@@ -340,7 +340,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     ref = command("reference-run", _reference_run, "the pipeline's reference run: trajectory, "
                   "signals and summary in one folder")
     ref.add_argument("--out", required=True, metavar="DIR",
-                     help="run folder: trajectory.npz, summary.json")
+                     help="run folder: trajectory.h5md, summary.json")
     ref.add_argument("--twin-out", metavar="DIR",
                      help="also write the twin run, with the striker's speed perturbed (the "
                           "predictability check), into this run folder (default: no twin)")
@@ -348,14 +348,14 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                   "parse, signals, in one folder")
     lmp.add_argument("--out", required=True, metavar="DIR",
                      help="run folder: run/ (LAMMPS input, data, log; dumps with --keep-dumps), "
-                          "trajectory.npz, summary.json")
+                          "trajectory.h5md, summary.json")
     lmp.add_argument("--results", metavar="DIR",
                      help="also write the scene's comparison and figures, from its reference "
                           "runs under this results root (default: not written)")
     lmp.add_argument("--keep-dumps", action="store_true", help=KEEP_DUMPS)
-    integ = command("integrate", _integrate, "reference integrator: scene -> trajectory.npz",
+    integ = command("integrate", _integrate, "reference integrator: scene -> trajectory.h5md",
                     run_options=True)
-    integ.add_argument("--out", required=True, metavar="FILE", help="trajectory file (.npz)")
+    integ.add_argument("--out", required=True, metavar="FILE", help="trajectory file (H5MD, .h5md)")
     integrator(integ, "")
     integ.add_argument("--perturb", type=float, default=0.0, metavar="REL",
                        help="scale the striker's speed by 1 + REL, the predictability check")
@@ -365,26 +365,26 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     command("run-lammps", _run_lammps, "run lmp in a rendered work folder",
             scene=False).add_argument("workdir", metavar="DIR",
                                       help="LAMMPS work folder written by render")
-    parse = command("parse", _parse, "LAMMPS dumps -> trajectory.npz", run_options=True)
+    parse = command("parse", _parse, "LAMMPS dumps -> trajectory.h5md", run_options=True)
     parse.add_argument("workdir", metavar="DIR", help="LAMMPS work folder after run-lammps")
-    parse.add_argument("--out", required=True, metavar="FILE", help="trajectory file (.npz)")
-    sig = command("signals", _signals, "trajectory.npz -> signals.csv and summary.json",
+    parse.add_argument("--out", required=True, metavar="FILE", help="trajectory file (H5MD, .h5md)")
+    sig = command("signals", _signals, "trajectory.h5md -> signals.csv and summary.json",
                   run_options=True)
     sig.add_argument("trajectory", metavar="FILE",
-                     help="trajectory file (.npz) written by integrate or parse")
+                     help="trajectory file (H5MD, .h5md) written by integrate or parse")
     sig.add_argument("--out", required=True, metavar="DIR",
                      help="output folder: signals.csv, summary.json")
     cmp = command("compare", _compare, "LAMMPS against reference signals", scene=False)
     cmp.add_argument("--lammps", required=True, metavar="DIR",
-                     help="LAMMPS run folder (summary.json; signals.csv or trajectory.npz)")
+                     help="LAMMPS run folder (summary.json; signals.csv or trajectory.h5md)")
     cmp.add_argument("--reference", required=True, metavar="DIR",
-                     help="reference run folder (summary.json; signals.csv or trajectory.npz)")
+                     help="reference run folder (summary.json; signals.csv or trajectory.h5md)")
     cmp.add_argument("--perturbed", required=True, metavar="DIR",
                      help="run folder of the reference run with a perturbed striker")
     cmp.add_argument("--out", required=True, metavar="FILE", help="comparison file (.json)")
     cmp.add_argument("--scene", metavar="FILE", help="the scene file: needed for run folders "
                      "without signals.csv (the pipeline's), whose signals come from "
-                     "trajectory.npz (default: none)")
+                     "trajectory.h5md (default: none)")
     outs = command("scene-outputs", _scene_outputs, "a scene's comparison and figures, from its "
                    "three run folders")
     outs.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)

@@ -7,7 +7,7 @@ finds them either way. The environment variable GRANULAR_CONTAINERS_INPUTS, if s
 another inputs folder laid out as ``inputs/`` (materials.yaml, schemas/, scenes/, studies/).
 Outputs go under a results root (``results/`` in the pipeline), laid out as
 
-    <root>/<scene>/<run>/trajectory.npz, signals.csv, summary.json  (perturbed: no trajectory)
+    <root>/<scene>/<run>/trajectory.h5md, signals.csv, summary.json  (perturbed: no trajectory)
     <root>/<scene>/lammps/run/in.lammps, chain.data, log.lammps, atoms.dump, contacts.dump
     <root>/<scene>/comparison.json
     <root>/<scene>/figures/<name>.png|.pdf
@@ -89,7 +89,7 @@ def run_dir(root, scene: str, run: str) -> Path:
 
 
 # Files of a run folder.
-TRAJECTORY, SIGNALS, SUMMARY = "trajectory.npz", "signals.csv", "summary.json"
+TRAJECTORY, SIGNALS, SUMMARY = "trajectory.h5md", "signals.csv", "summary.json"
 
 
 def trajectory_in(folder) -> Path:

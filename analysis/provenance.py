@@ -14,7 +14,7 @@ from pathlib import Path
 from analysis import paths
 
 DISTRIBUTION = "granular-containers"  # the package's name in pyproject.toml
-TOOLS = ("lammps", "numba", "numpy", "scipy", "pandas", "MDAnalysis", "snakemake")
+TOOLS = ("lammps", "numba", "numpy", "scipy", "pandas", "MDAnalysis", "h5py", "snakemake")
 
 
 @cache

@@ -11,6 +11,6 @@ disagreements_study: inputs/studies/disagreements.yaml
 design_study: inputs/studies/design.yaml
 # Chain lengths (beads) of the cost-against-length benchmark (benchmarks/scale.py) in the report.
 cost_sizes: [32, 100, 1000, 10000, 100000]
-# LAMMPS' raw dumps are deleted once read into trajectory.npz (which holds every number they
+# LAMMPS' raw dumps are deleted once read into trajectory.h5md (which holds every number they
 # do); true keeps them in results/<scene>/lammps/run/ (about 245 MB for the paper's scenes).
 keep_dumps: false

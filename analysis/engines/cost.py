@@ -46,7 +46,7 @@ LAMMPS_BYTES_PER_SAMPLED_VALUE = 200.0  # reading the dumps
 BYTES_PER_VALUE = 8 * 4                 # each sampled float64, held ~4 times (arrays, tables, CSV)
 # Written: the upper ends of the measurements above, so that the output is not underestimated
 CSV_BYTES_PER_VALUE = 22.0
-NPZ_BYTES_PER_VALUE = 5.6
+TRAJECTORY_BYTES_PER_VALUE = 5.6
 DUMP_BYTES_PER_VALUE = 38.0
 
 
@@ -99,7 +99,7 @@ def output_bytes(scene: Scene, engine: str, keep_trajectory: bool = True) -> flo
     (unless the trajectory is not kept), and LAMMPS' dumps, on disk until they are read."""
     written = signal_values(scene) * CSV_BYTES_PER_VALUE
     if keep_trajectory:
-        written += sampled_values(scene) * NPZ_BYTES_PER_VALUE
+        written += sampled_values(scene) * TRAJECTORY_BYTES_PER_VALUE
     if engine == "lammps":
         written += sampled_values(scene) * DUMP_BYTES_PER_VALUE
     return written

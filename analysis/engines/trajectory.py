@@ -1,9 +1,43 @@
-"""The Trajectory both engines produce, and from which every observable is computed."""
+"""The Trajectory both engines produce, from which every observable is computed, and its file.
 
-import zipfile
-from dataclasses import dataclass, fields, replace
+The file is H5MD 1.1 (https://www.nongnu.org/h5md/h5md.html) on HDF5, written with h5py;
+MDAnalysis' H5MD reader and any HDF5 tool read it. SI units, each in its dataset's ``unit``
+attribute (H5MD's units module). The chain is 1-D: x = y = 0 and z up, the wall at z = 0.
+
+    /h5md                          version [1, 1]; author (name), creator (name, version);
+                                   modules/units (system SI), modules/granular_containers
+                                   (version [FORMAT_VERSION, 0]: this project's layout)
+    /particles/chain               the bodies: index 0 the striker, index b bead b
+        box                        dimension 3, boundary [none, none, none]; no edges
+        position/value             (n_samples, n_bodies, 3) m, the centres (x = y = 0)
+        position/step, time        (n_samples,) the step of each sample, t in s
+        velocity/value             (n_samples, n_bodies, 3) m s-1 (vx = vy = 0)
+        mass, radius               (n_bodies,) kg, m (the contact radius: the striker's tip)
+        species                    (n_bodies,) integers: index into its attribute materials
+    /connectivity/contacts         (n_contacts, 2): contact c joins body c and body c + 1
+    /observables/contact_force     (n_samples, n_contacts) N, compressive-positive
+    /observables/wall_force        (n_samples,) N, on the wall; zeros without a wall
+    /observables/dissipated_energy (n_samples,) J, only where the engine integrated it
+    /parameters                    scene (its name), engine, integrator, timestep (s), steps,
+                                   wall_clock (s), wall_force_max (N), wall_force_max_time (s)
+
+Every time-dependent element shares position's step and time (hard links). Sampled
+values are float64, written losslessly with HDF5's shuffle and deflate filters, in the
+chunks chunk_shape() gives: on chains of up to SERIES_COLUMNS bodies each body's (or
+contact's) series in chunks of SERIES samples, whole samples beyond. Reading one sample
+inflates a few chunks per element, not the file."""
+
+import getpass
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+from analysis.errors import InputError
+
+if TYPE_CHECKING:
+    from analysis.model.chain import ChainModel
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,54 +75,193 @@ class Trajectory:
                        wall_force_N=self.wall_force_N[index],
                        dissipated_J=None if self.dissipated_J is None else self.dissipated_J[index])
 
-    def save(self, path) -> None:
-        """An .npz: the scalars as plain arrays, each sampled float array as pack() gives it
-        (member ``<name>.packed.npy``, shape in ``<name>.shape.npy``), deflated at level 6.
-        Read it with Trajectory.load. Lossless, and 20 % smaller than the plain arrays: the
-        low bytes of a float64 sample are noise that nothing compresses, its high bytes
-        (sign, exponent, leading mantissa) repeat from one sample to the next."""
-        with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=6) as zf:
-            def put(name, array):
-                with zf.open(f"{name}.npy", "w", force_zip64=True) as member:
-                    np.lib.format.write_array(member, np.asarray(array), allow_pickle=False)
-            for f in fields(self):
-                value = getattr(self, f.name)
-                if value is None:  # an optional series the engine did not give: absent
+    def save(self, path, model: "ChainModel") -> None:
+        """Write the H5MD file (the module's docstring gives its layout) of this run of
+        model (its masses, radii and materials are the file's topology). Trajectory.load
+        reads it back bit for bit."""
+        import h5py
+        with h5py.File(path, "w") as f:
+            _write_metadata(f)
+            _write_topology(f, model)
+            clock = None  # the first element's step and time, which the others link to
+            for name, (element, unit) in SAMPLED.items():
+                value = getattr(self, name)
+                if value is None:  # a series the engine does not give: absent
                     continue
-                if f.type is not str and f.type is not float and f.type is not int:
-                    put(f"{f.name}.packed", pack(value))
-                    put(f"{f.name}.shape", np.array(value.shape, dtype=np.int64))
+                group = f.create_group(element)
+                if clock is None:
+                    _unit(_sampled(group, "time", self.time_s), "s")
+                    _sampled(group, "step", _steps(self.time_s, self.timestep_s))
+                    clock = group
                 else:
-                    put(f.name, value)
+                    group["time"], group["step"] = clock["time"], clock["step"]  # hard links
+                _unit(_sampled(group, "value", value, vector=element.startswith(CHAIN)), unit)
+            parameters = f.create_group("parameters")
+            parameters["scene"] = model.scene.name
+            for name, (dataset, unit) in SCALARS.items():
+                parameters[dataset] = getattr(self, name)
+                if unit:
+                    _unit(parameters[dataset], unit)
 
     @classmethod
     def load(cls, path) -> "Trajectory":
-        """The trajectory save wrote (or an .npz of plain arrays, one per field)."""
-        with np.load(path) as data:
-            def get(f):
-                if f.type in (str, float, int):  # 0-d arrays -> str, float, int
-                    return f.type(data[f.name])
-                if f"{f.name}.packed" in data:
-                    return unpack(data[f"{f.name}.packed"], tuple(data[f"{f.name}.shape"]))
-                return data[f.name]
-            present = {name.split(".")[0] for name in data.files}
-            return cls(**{f.name: get(f) for f in fields(cls) if f.name in present})
+        """The trajectory save wrote, exactly (float64). A file that is not one (an .npz
+        of a version before H5MD, a newer layout) is refused in one line."""
+        import h5py
+        if not Path(path).is_file():
+            raise InputError(path, "", "no such file", "run the step that writes it (simulate, "
+                             "integrate, parse or the pipeline)")
+        try:
+            f = h5py.File(path, "r")
+        except OSError as exc:  # not HDF5 (an .npz of a version before H5MD), or unreadable
+            raise InputError(path, "", f"cannot be read as HDF5 ({exc})", REWRITE) from None
+        with f:
+            _check_layout(f, path)
+            found = {}
+            for name, (element, _) in SAMPLED.items():
+                if element in f:
+                    value = f[f"{element}/value"]
+                    found[name] = value[:, :, 2] if value.ndim == 3 else value[()]
+            found["time_s"] = f[f"{SAMPLED['position_m'][0]}/time"][()]
+            for name, (dataset, _) in SCALARS.items():
+                value = f["parameters"][dataset]
+                found[name] = (value.asstr()[()] if h5py.check_string_dtype(value.dtype)
+                               else value[()].item())
+        return cls(**found)
 
 
-def pack(array: np.ndarray) -> np.ndarray:
-    """A float64 array (samples along its first axis) as bytes that deflate well, exactly
-    recoverable by unpack: each sample's 64-bit pattern XOR the previous sample's (equal
-    high bytes become zeros), then the bytes grouped by significance (all most significant
-    bytes first, ...): the 8 x size uint8 array of the 'shuffle' filter of HDF5 and Blosc."""
-    bits = np.ascontiguousarray(array, dtype=np.float64).view(np.uint64).copy()
-    if bits.ndim and bits.shape[0] > 1:
-        bits[1:] ^= bits[:-1].copy()
-    return np.ascontiguousarray(bits.reshape(-1).view(np.uint8).reshape(-1, 8).T)
+H5MD_VERSION = (1, 1)
+# This project's layout, declared as an H5MD module (/h5md/modules/granular_containers):
+# its major version changes when a reader of the old one could not read the new one.
+MODULE, FORMAT_VERSION = "granular_containers", 1
+CREATOR = "granular-containers"
+CHAIN = "particles/chain"
+# Each sampled field of Trajectory: its H5MD element and unit (H5MD's units module).
+SAMPLED = {
+    "position_m": (f"{CHAIN}/position", "m"),
+    "velocity_m_s": (f"{CHAIN}/velocity", "m s-1"),
+    "contact_force_N": ("observables/contact_force", "N"),
+    "wall_force_N": ("observables/wall_force", "N"),
+    "dissipated_J": ("observables/dissipated_energy", "J"),
+}
+# Each scalar field: its dataset in /parameters and unit (None: a name or a count).
+SCALARS = {
+    "engine": ("engine", None),
+    "integrator": ("integrator", None),
+    "timestep_s": ("timestep", "s"),
+    "steps": ("steps", None),
+    "wall_clock_s": ("wall_clock", "s"),
+    "wall_force_max_N": ("wall_force_max", "N"),
+    "wall_force_max_time_s": ("wall_force_max_time", "s"),
+}
+# Chunks (chunk_shape()): a body's consecutive samples deflate 10-20 % smaller than a
+# sample's bodies side by side, each series being smooth in time (benchmarks/
+# trajectory_size.py), so a series is stored in chunks of SERIES samples (8 KiB) while a
+# sample's read touches at most SERIES_COLUMNS of them; a longer chain in chunks of whole
+# samples, about CHUNK_VALUES values each. Deflate at zlib's default level (9 is 0.2-0.5 %
+# smaller and up to 3x slower to write).
+SERIES, SERIES_COLUMNS, CHUNK_VALUES = 1024, 256, 2**15
+DEFLATE_LEVEL = 6
+REWRITE = ("rerun the step that wrote it (trajectories before H5MD were .npz files: the "
+           "pipeline rewrites them)")
 
 
-def unpack(packed: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
-    """The float64 array of that shape that pack turned into packed."""
-    bits = np.ascontiguousarray(packed.T).view(np.uint64).reshape(shape)
-    if bits.ndim and bits.shape[0] > 1:
-        bits = np.bitwise_xor.accumulate(bits, axis=0)
-    return bits.view(np.float64)
+def _write_metadata(f) -> None:
+    """/h5md: the H5MD version, author and creator, and the modules the file follows."""
+    from analysis.provenance import package_version
+    h5md = f.create_group("h5md")
+    h5md.attrs["version"] = np.array(H5MD_VERSION, np.int32)
+    h5md.create_group("author").attrs["name"] = _fixed(_user())
+    creator = h5md.create_group("creator")
+    creator.attrs["name"] = _fixed(CREATOR)
+    creator.attrs["version"] = _fixed(package_version() or "unknown")
+    units = h5md.create_group("modules/units")
+    units.attrs["version"] = np.array((1, 0), np.int32)
+    units.attrs["system"] = "SI"
+    h5md.create_group(f"modules/{MODULE}").attrs["version"] = np.array((FORMAT_VERSION, 0),
+                                                                       np.int32)
+
+
+def _write_topology(f, model: "ChainModel") -> None:
+    """The bodies' time-independent elements (box, mass, radius, species) and the contacts."""
+    chain = f.create_group(CHAIN)
+    box = chain.create_group("box")
+    box.attrs["dimension"] = np.int32(3)
+    box.attrs["boundary"] = np.array([b"none"] * 3)  # not periodic (the wall is a contact)
+    _unit(chain.create_dataset("mass", data=model.mass), "kg")
+    _unit(chain.create_dataset("radius", data=model.radius), "m")
+    names = sorted(set(model.material))
+    species = chain.create_dataset(
+        "species", data=np.array([names.index(m) for m in model.material], np.int32))
+    species.attrs["materials"] = np.array([n.encode() for n in names])
+    above = np.arange(model.n_bodies - 1, dtype=np.int32)
+    contacts = f.create_dataset("connectivity/contacts", data=np.stack([above, above + 1], 1))
+    contacts.attrs["particles_group"] = chain.ref
+
+
+def _check_layout(f, path) -> None:
+    """Refuse, in one line, an HDF5 file that is not a trajectory of this layout."""
+    module = f.get(f"h5md/modules/{MODULE}")
+    if module is None:
+        raise InputError(path, f"/h5md/modules/{MODULE}", "missing: not a trajectory written "
+                         "by granular-containers", REWRITE)
+    major = int(module.attrs["version"][0])
+    if major != FORMAT_VERSION:
+        raise InputError(path, f"/h5md/modules/{MODULE}", f"layout version {major}, this "
+                         f"version reads {FORMAT_VERSION}", REWRITE)
+
+
+def _sampled(group, name: str, value: np.ndarray, vector: bool = False):
+    """group[name]: samples (along the first axis), shuffled and deflated in chunks of
+    chunk_shape(); when vector, as a 3-vector per body whose x = y = 0 are left unwritten
+    (HDF5 stores no chunk of them and reads its fill value, 0)."""
+    shape = (*value.shape, 3) if vector else value.shape
+    chunks = chunk_shape(value.shape) + ((1,) if vector else ())
+    dataset = group.create_dataset(name, shape=shape, dtype=value.dtype, chunks=chunks,
+                                   shuffle=True, compression="gzip",
+                                   compression_opts=DEFLATE_LEVEL, fillvalue=0)
+    if vector:
+        dataset[..., 2] = value
+    else:
+        dataset[...] = value
+    return dataset
+
+
+def chunk_shape(shape: tuple[int, ...]) -> tuple[int, ...]:
+    """The chunk shape of samples of this shape, (samples,) or (samples, columns): one
+    column's SERIES samples while there are at most SERIES_COLUMNS columns, else whole
+    samples, about CHUNK_VALUES values."""
+    samples = max(1, shape[0])
+    if len(shape) == 1:
+        return (min(samples, SERIES),)
+    columns = max(1, shape[1])
+    if columns <= SERIES_COLUMNS:
+        return (min(samples, SERIES), 1)
+    return (max(1, min(samples, CHUNK_VALUES // columns)), columns)
+
+
+def _steps(time_s: np.ndarray, timestep_s: float) -> np.ndarray:
+    """Each sample's step number, as H5MD's integer step: t / dt (for the adaptive
+    integrator, whose steps vary, the mean step)."""
+    return np.rint(np.asarray(time_s) / timestep_s).astype(np.int64)
+
+
+def _unit(dataset, unit: str):
+    """The unit attribute as H5MD's units module defines it: a variable-length ASCII string."""
+    import h5py
+    dataset.attrs.create("unit", unit, dtype=h5py.string_dtype("ascii"))
+    return dataset
+
+
+def _fixed(text: str) -> np.bytes_:
+    """A fixed-length string attribute (H5MD's author and creator fields)."""
+    return np.bytes_(text.encode())
+
+
+def _user() -> str:
+    """The author: the login name of whoever ran it (H5MD asks for a real name, which the
+    system does not reliably know)."""
+    try:
+        return getpass.getuser()
+    except (KeyError, OSError):  # no login name (a container without a passwd entry)
+        return "unknown"

@@ -3,7 +3,7 @@ a user's folder of one scene's runs (RunFolders: what `simulate` or `run` wrote)
 RunSource of `plot`.
 
 File names come from analysis.paths; runs are reference, perturbed and lammps. A run folder
-holds summary.json and trajectory.npz (the pipeline's reference and LAMMPS runs), signals.csv
+holds summary.json and trajectory.h5md (the pipeline's reference and LAMMPS runs), signals.csv
 (the perturbed twin: its force signals only), or both (`simulate`); the signals of a folder
 without signals.csv are computed from its trajectory (observables.signals: the same table,
 to the last bit, as the one written when the run was made).
@@ -64,7 +64,7 @@ class Results:
 
 def run_signals(folder, model: ChainModel | None = None) -> pd.DataFrame:
     """The signals table of a run folder: its signals.csv, else computed from its
-    trajectory.npz (which needs the scene's model)."""
+    trajectory.h5md (which needs the scene's model)."""
     folder = Path(folder)
     if paths.signals_in(folder).exists():
         return pd.read_csv(paths.signals_in(folder))

@@ -35,8 +35,9 @@ from analysis.files import atomic_write, write_json
 from analysis.runner import MAX_HOURS, MAX_OUTPUT_GB
 
 
-def save_trajectory(traj, path) -> None:
-    atomic_write(path, traj.save)
+def save_trajectory(model, traj, path) -> None:
+    """The trajectory of a run of model, as its H5MD file (Trajectory.save), written atomically."""
+    atomic_write(path, lambda tmp: traj.save(tmp, model))
 
 
 def write_signals(model, traj, out, extra: dict | None = None, table=None,
@@ -98,7 +99,7 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
              tolerance: float | None = None, signals_only: bool = False,
              keep_dumps: bool = False, max_output_gb: float = MAX_OUTPUT_GB,
              accept_inaccurate: bool = False) -> dict:
-    """Simulate the scene (analysis.runner.simulate); write out/trajectory.npz (not with
+    """Simulate the scene (analysis.runner.simulate); write out/trajectory.h5md (not with
     signals_only), out/signals.csv and out/summary.json (and, for LAMMPS, its input, data and
     log in out/run/, and its dumps with keep_dumps). All files are written into a folder
     beside out that replaces it only when complete (files.staged_dir); a refused run leaves
@@ -118,11 +119,11 @@ def simulate(scene_path, engine: str, out, timestep=None, duration=None,
 
 
 def write_simulated(run, folder) -> dict:
-    """A checked run's folder, as simulate writes it: trajectory.npz (if the run kept it),
+    """A checked run's folder, as simulate writes it: trajectory.h5md (if the run kept it),
     signals.csv and summary.json (LAMMPS' files are already in folder/run/); return the
     summary."""
     if run.trajectory is not None:
-        save_trajectory(run.trajectory, paths.trajectory_in(folder))
+        save_trajectory(run.model, run.trajectory, paths.trajectory_in(folder))
     return write_summary(run.model, run.summary, folder, run.signals)
 
 
@@ -176,12 +177,12 @@ def plot(folder, scene_path=None) -> list[Path]:
 def _saved(model, traj, folder: Path):
     """Save the trajectory in folder; return its signals table."""
     from analysis.measure import observables
-    save_trajectory(traj, paths.trajectory_in(folder))
+    save_trajectory(model, traj, paths.trajectory_in(folder))
     return observables.signals(model, traj)
 
 
 def _write_run(model, folder, engine_run) -> dict:
-    """A pipeline run folder, staged: trajectory.npz and summary.json (no signals.csv: the
+    """A pipeline run folder, staged: trajectory.h5md and summary.json (no signals.csv: the
     signals are a function of the trajectory, computed where they are read, see
     analysis.measure.results.run_signals). engine_run(tmp) gives the trajectory."""
     from analysis.files import staged_dir
@@ -237,7 +238,7 @@ def integrate(scene_path, out, perturb: float = 0.0, timestep=None, duration=Non
     if perturb:
         scene = scenes.with_striker_speed_scaled(scene, 1.0 + perturb)
     model = runner.checked_model(scene, "reference")
-    save_trajectory(runner.run_reference(model, integrator=integrator), out)
+    save_trajectory(model, runner.run_reference(model, integrator=integrator), out)
 
 
 def render(scene_path, out, timestep=None, duration=None) -> None:
@@ -258,7 +259,7 @@ def parse(scene_path, workdir, out, timestep=None, duration=None) -> None:
     model = chain.build(runner.load_scene(scene_path, timestep, duration))
     traj = dumps.parse(model, workdir)
     health.check(model, traj)
-    save_trajectory(traj, out)
+    save_trajectory(model, traj, out)
 
 
 def signals(scene_path, trajectory, out, timestep=None, duration=None) -> dict:
@@ -269,7 +270,7 @@ def signals(scene_path, trajectory, out, timestep=None, duration=None) -> dict:
 
 
 def compare(lammps_dir, reference_dir, perturbed_dir, out, scene_path=None) -> dict:
-    """Compare three run folders (summary.json, and signals.csv or trajectory.npz: the scene
+    """Compare three run folders (summary.json, and signals.csv or trajectory.h5md: the scene
     is needed for the latter); write the comparison to out."""
     from analysis import provenance
     from analysis.measure import compare as engines

@@ -108,7 +108,7 @@ def test_a_scene_through_the_slurm_profile_gives_the_local_numbers(tmp_path, slu
     for target in TARGETS:
         mine, theirs = local / target, cluster / target
         assert theirs.is_file(), f"{target} missing after the SLURM run"
-        if target.endswith(".npz"):
+        if target.endswith(paths.TRAJECTORY):
             a, b = Trajectory.load(mine), Trajectory.load(theirs)
             for field in fields(Trajectory):
                 if field.name in VOLATILE:

@@ -99,7 +99,7 @@ def test_signals_only_gives_the_same_signals_with_memory_that_follows_the_output
     assert {k: v for k, v in full.items() if k not in differ} == \
         {k: v for k, v in lean.items() if k not in differ}
     assert (tmp_path / "full/signals.csv").read_text() == (tmp_path / "lean/signals.csv").read_text()
-    assert not (tmp_path / "lean/trajectory.npz").exists()
+    assert not (tmp_path / "lean/trajectory.h5md").exists()
     long = scenes.load(path)  # 100 000 beads, 2 ms sampled every 0.5 us: 4001 samples
     long = replace(long, chain=(replace(long.chain[0], count=100_000),),
                    run=replace(long.run, duration=2e-3, output_interval=5e-7))

@@ -151,7 +151,7 @@ def test_a_run_folder_has_the_engines_it_holds_and_the_horizon_its_runs_record(t
     fake_run(tmp_path / "solo", path, "lammps", horizon=1e-4)  # never departs: predictable
     solo = RunFolders(tmp_path / "solo")
     assert solo.engines("test_chain") == ["lammps"] and solo.horizon() is None
-    assert solo.space_time_engine() is None  # no trajectory.npz
+    assert solo.space_time_engine() is None  # no trajectory.h5md
     for engine in ("lammps", "reference"):  # the run command's layout
         fake_run(tmp_path / "both" / engine, path, engine, horizon=4e-5)
     both = RunFolders(tmp_path / "both")
