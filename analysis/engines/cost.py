@@ -19,9 +19,10 @@ The figures are measured on this project's 2-core machine by benchmarks/scale.py
 
 What a run writes, measured on seven paper and hard scenes (10 001 to 100 001 samples, the
 LAMMPS dumps on two): signals.csv 13-22 bytes per value (numbers at %.17g and a comma; zeros
-are short); trajectory.npz 2.9-5.6 bytes per sampled value (Trajectory.save packs and deflates
-them: open contacts write zeros that compress to almost nothing, so the precompressed chains,
-always in contact, write the most); LAMMPS' atoms and contacts dumps, text at %.17g, 35-38
+are short); trajectory.h5md 1.8-6.4 bytes per sampled value on the reference runs of every
+paper scene and hard case (1001 to 10 001 samples; benchmarks/trajectory_size.py --all: H5MD
+with shuffle and deflate, analysis.engines.trajectory; open contacts write zeros that compress
+to almost nothing, so the precompressed chains, always in contact, write the most); LAMMPS' atoms and contacts dumps, text at %.17g, 35-38
 bytes per sampled value (on disk until they are read back; kept with --keep-dumps).
 
 The estimates are rough (a factor of 2) and exist to refuse runs that could never finish or
@@ -46,7 +47,7 @@ LAMMPS_BYTES_PER_SAMPLED_VALUE = 200.0  # reading the dumps
 BYTES_PER_VALUE = 8 * 4                 # each sampled float64, held ~4 times (arrays, tables, CSV)
 # Written: the upper ends of the measurements above, so that the output is not underestimated
 CSV_BYTES_PER_VALUE = 22.0
-TRAJECTORY_BYTES_PER_VALUE = 5.6
+TRAJECTORY_BYTES_PER_VALUE = 6.4
 DUMP_BYTES_PER_VALUE = 38.0
 
 

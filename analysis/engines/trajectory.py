@@ -80,7 +80,7 @@ class Trajectory:
         model (its masses, radii and materials are the file's topology). Trajectory.load
         reads it back bit for bit."""
         import h5py
-        with h5py.File(path, "w") as f:
+        with h5py.File(path, "w", libver=LIBVER) as f:
             _write_metadata(f)
             _write_topology(f, model)
             clock = None  # the first element's step and time, which the others link to
@@ -154,14 +154,18 @@ SCALARS = {
     "wall_force_max_N": ("wall_force_max", "N"),
     "wall_force_max_time_s": ("wall_force_max_time", "s"),
 }
-# Chunks (chunk_shape()): a body's consecutive samples deflate 10-20 % smaller than a
-# sample's bodies side by side, each series being smooth in time (benchmarks/
-# trajectory_size.py), so a series is stored in chunks of SERIES samples (8 KiB) while a
-# sample's read touches at most SERIES_COLUMNS of them; a longer chain in chunks of whole
-# samples, about CHUNK_VALUES values each. Deflate at zlib's default level (9 is 0.2-0.5 %
-# smaller and up to 3x slower to write).
+# Chunks (chunk_shape()): a body's consecutive samples deflate smaller than a sample's
+# bodies side by side, each series being smooth in time: on the paper scenes, whole samples
+# in chunks of CHUNK_VALUES values make files 2-20 % larger, 5-25 % in chunks of SERIES
+# values (benchmarks/trajectory_size.py --layouts). So a series is stored in chunks of
+# SERIES samples (8 KiB) while a sample's read touches at most SERIES_COLUMNS of them; a
+# longer chain in chunks of whole samples, about CHUNK_VALUES values each. Deflate at zlib's
+# default level (9 is 0.2-0.5 % smaller and up to 3x slower to write).
 SERIES, SERIES_COLUMNS, CHUNK_VALUES = 1024, 256, 2**15
 DEFLATE_LEVEL = 6
+# HDF5's file format of 1.10 (2016), read by any HDF5 since: its chunk indexes and object
+# headers save ~15 kB a file over the earliest format (a fifth of a 1000-sample chain's file).
+LIBVER = ("v110", "v110")
 REWRITE = ("rerun the step that wrote it (trajectories before H5MD were .npz files: the "
            "pipeline rewrites them)")
 

@@ -50,7 +50,7 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
     assert first.returncode == 0
     before = (out / "summary.json").read_text()
     proc = start(out, "--duration", "2.0", "--timestep", "1e-8",  # 2e8 steps: ~12 s
-                 "--max-output-gb", "4")  # 3.1 GB estimated: allowed, the run is stopped first
+                 "--max-output-gb", "4")  # 3.4 GB estimated: allowed, the run is stopped first
     _wait_until_running(proc, 3.0)
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
@@ -70,7 +70,7 @@ def test_ctrl_c_stops_a_long_reference_run_and_keeps_the_earlier_output(tmp_path
 def _long_lammps_run(start, out):
     """A started long LAMMPS simulate, and its lmp processes once they run."""
     proc = start(out, "--engine", "lammps", "--duration", "0.5",  # 5e7 steps
-                 "--max-output-gb", "8")  # 4.6 GB estimated (dumps): allowed, lmp is killed first
+                 "--max-output-gb", "8")  # 4.7 GB estimated (dumps): allowed, lmp is killed first
     deadline = time.time() + 30
     lmp = []
     while time.time() < deadline and not lmp:
