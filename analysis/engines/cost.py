@@ -22,8 +22,9 @@ LAMMPS dumps on two): signals.csv 13-22 bytes per value (numbers at %.17g and a 
 are short); trajectory.h5md 1.8-6.4 bytes per sampled value on the reference runs of every
 paper scene and hard case (1001 to 10 001 samples; benchmarks/trajectory_size.py --all: H5MD
 with shuffle and deflate, analysis.engines.trajectory; open contacts write zeros that compress
-to almost nothing, so the precompressed chains, always in contact, write the most); LAMMPS' atoms and contacts dumps, text at %.17g, 35-38
-bytes per sampled value (on disk until they are read back; kept with --keep-dumps).
+to almost nothing, so the precompressed chains, always in contact, write the most); LAMMPS'
+atoms and contacts dumps, text at %.17g, 35-38 bytes per sampled value (on disk until they
+are read back; kept with --keep-dumps).
 
 The estimates are rough (a factor of 2) and exist to refuse runs that could never finish or
 fit, not to time them.
