@@ -1,8 +1,9 @@
 """The Trajectory both engines produce, from which every observable is computed, and its file.
 
 The file is H5MD 1.1 (https://www.nongnu.org/h5md/h5md.html) on HDF5, written with h5py;
-MDAnalysis' H5MD reader and any HDF5 tool read it. SI units, each in its dataset's ``unit``
-attribute (H5MD's units module). The chain is 1-D: x = y = 0 and z up, the wall at z = 0.
+any HDF5 tool reads it, and MDAnalysis' H5MD reader once told the metre (docs/formats.md).
+SI units, each in its dataset's ``unit`` attribute (H5MD's units module). The chain is 1-D:
+x = y = 0 and z up, the wall at z = 0.
 
     /h5md                          version [1, 1]; author (name), creator (name, version);
                                    modules/units (system SI), modules/granular_containers
@@ -25,7 +26,7 @@ Every time-dependent element shares position's step and time (hard links). Sampl
 values are float64, written losslessly with HDF5's shuffle and deflate filters, in the
 chunks chunk_shape() gives: on chains of up to SERIES_COLUMNS bodies each body's (or
 contact's) series in chunks of SERIES samples, whole samples beyond. Reading one sample
-inflates a few chunks per element, not the file."""
+inflates one chunk per body (or contact) of each element, or one per element, not the file."""
 
 import getpass
 from dataclasses import dataclass, replace
