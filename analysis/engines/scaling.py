@@ -140,20 +140,30 @@ class _PeakTree(threading.Thread):
     tree is the sum of each process's own peak (its VmHWM, read last just before it ended).
 
     Each process's high-water mark, not the summed RSS of the moment: a child sampled
-    between fork and exec still shows its parent's (our) pages."""
+    between fork and exec still shows its parent's (our) pages. Only the children started
+    after the watch was made, and theirs: a process started before (a test session's
+    pipeline run beside the tests) is not the run's."""
 
     def __init__(self):
         super().__init__(daemon=True)
         self.peaks: dict[int, int] = {}
         self._done = threading.Event()
+        self._before = {child.pid for child in psutil.Process().children()}
 
     def run(self) -> None:
         me = psutil.Process()
         while not self._done.is_set():
-            for child in me.children(recursive=True):
-                high = _high_water(child)
-                if high is not None:
-                    self.peaks[child.pid] = high
+            for child in me.children():
+                if child.pid in self._before:
+                    continue
+                try:
+                    tree = [child, *child.children(recursive=True)]
+                except psutil.NoSuchProcess:
+                    continue
+                for process in tree:
+                    high = _high_water(process)
+                    if high is not None:
+                        self.peaks[process.pid] = high
             self._done.wait(POLL_S)
 
     def stop(self) -> int:

@@ -119,9 +119,9 @@ def on_ensembles(rows: list[dict], record: dict | None) -> list[dict]:
 
 def lammps_ran(results, scenes: list[str]) -> list[dict]:
     """The LAMMPS that ran the scenes, each once, as their LAMMPS summaries' provenance names
-    it (command, path, version, source); none for runs held in memory."""
+    it (command, path, version, source); none for runs without summaries (held in memory)."""
     found: list[dict] = []
-    if not hasattr(results, "root"):
+    if not hasattr(results, "summary"):
         return found
     for scene in scenes:
         record = results.summary(scene, "lammps").get("provenance", {}).get("lammps")
