@@ -98,14 +98,16 @@ TINY_DESIGN = {
         "solitary": {"base_scene": "double_container_solitary",
                      "window": {"stop_time": 1.0e-3},
                      "exhaustive": {"max_blocks": 4, "batch": 7},
-                     "annealing": {"starts": 3, "iterations": 8, "seed": 5,
-                                   "temperature": {"initial": 0.2, "final": 0.01}}},
+                     "annealing": {"starts": 3, "replicas": 2, "sweeps": 4, "seed": 5,
+                                   "temperature": {"initial": 0.2, "final": 0.01},
+                                   "polish": True}},
         "shock": {"base_scene": "double_container_shock", "window": {"stop_time": 5.0e-4},
                   "ensemble": {"realisations": 4, "lammps_realisations": 2,
                                "statistic": "median"},
                   "exhaustive": {"max_blocks": 3, "batch": 4},
-                  "annealing": {"starts": 2, "iterations": 4, "seed": 5,
-                                "temperature": {"initial": 0.2, "final": 0.01}}}}}
+                  "annealing": {"starts": 2, "replicas": 2, "sweeps": 2, "seed": 5,
+                                "temperature": {"initial": 0.2, "final": 0.01},
+                                "polish": False}}}}
 
 
 def write_study(tmp_path, data=TINY_DESIGN, name="design.yaml"):

@@ -20,12 +20,13 @@ reference.simulate to the last bit; no trajectory is stored. Per chain the kerne
 - the end state: a two-sample Trajectory per chain (t = 0 and the last step), from which the
   energy left in the soft beads is measured by observables (analysis.measure.batch_outcomes).
 
-Layout (measured, benchmarks/batch.py): numba's prange spreads the chains over the cores and
-each chain runs the single-chain loop on its own contiguous rows, reusing reference._forces and
-reference.net_force. The alternative, blocks of 4-16 chains with the chain index innermost so
-that each loop of a step runs over contiguous chains, was 1.6-2.5x slower per core here: LLVM
-did not vectorise its lane loops (scalar sqrtsd in the compiled code, numba's arrays may alias),
-so the extra indexing cost without the SIMD gain.
+Layout (measured, benchmarks/batch.py): the chains go in blocks of LANES, each block's state
+a structure of arrays with the chain index innermost, so that every loop of a step is one
+flat loop over bodies x chains that LLVM vectorises across the chains; numba's prange spreads
+the blocks over the cores. (An earlier layout, blocks with a nested lane loop of runtime
+length, was slower per core than one chain per loop: LLVM left the short inner loops scalar;
+one chain per loop, the previous kernel, ran at 1.02x the single-chain kernel.) The last
+block is filled with copies of the last chain, whose results are dropped.
 """
 
 import time
@@ -41,64 +42,84 @@ from analysis.model.chain import ChainModel
 
 ARRIVAL_LEVEL_N = 0.1  # N, default level of the dynamic wall force that marks the arrival
 CHUNK_STEPS = 200_000  # steps per chain between returns to Python (Ctrl-C; ~0.1-0.3 s)
+LANES = 8  # chains per block, the chain index innermost: two AVX2 vectors of doubles per body
+# (measured against 4 and 16: benchmarks/batch.py)
 
 
-@njit(cache=True, inline="always")
-def _advance_chain(z, v, f, g, kick, dt, contact_length, k, k_wall, bottom, body_force, first,
-                   stop, level, wall0, tracked, arrival_step):
-    """Advance one chain from step `first` to step `stop`, (z, v) in place, starting and ending
-    after a full step (closing half kick applied), exactly as reference._integrate does between
-    two samples with the same force functions: the forces of the current state, the opening
-    half kick and drift, then per step the forces and the closing and next opening half kicks
-    fused (two additions, so the bits are those of separate kicks) with the drift, the last
-    step's closing half kick alone. tracked = [largest wall force, its step, trapezoid sum,
-    previous dynamic wall force, dynamic wall force before and at the arrival] is updated in
-    place, held in locals within the loop (as reference._integrate holds its peak)."""
-    n = z.size
-    reference._forces(z, v, contact_length, k, k_wall, bottom, None, 0.0, g)
-    for i in range(n):
-        f[i] = reference.net_force(g, body_force, i)
-        v[i] += kick[i] * f[i]
-        z[i] += dt * v[i]
-    largest, at, area, previous = tracked[0], tracked[1], tracked[2], tracked[3]
-    arrived = arrival_step[0]
-    for s in range(first + 1, stop + 1):
-        wall = reference._forces(z, v, contact_length, k, k_wall, bottom, None, 0.0, g)[0]
+@njit(cache=True)
+def _advance_block(z, v, kick, dt, contact_length, k, k_wall, bottom, body_force, first, stop,
+                   level, wall0, g, wall, tracked, arrival_step):
+    """Advance the LANES chains of one block from step `first` to step `stop`, in place.
+
+    Layout (structure of arrays): every per-body array is flat, body-major, chain innermost,
+    element i * LANES + lane (z, v, kick, body_force: n bodies; contact_length, k: n - 1
+    contacts; g: n + 1 rows as reference._forces fills it, row 0 zero, row c + 1 contact c,
+    row n the wall); per-chain arrays (k_wall, bottom, wall0, wall) have LANES entries. Each
+    loop of a step is one flat loop over bodies x lanes, whose offsets (LANES, a constant)
+    LLVM sees, so it vectorises them across the chains (vsqrtpd on four chains at once).
+
+    Per chain the arithmetic is that of reference._integrate between two samples, operation
+    for operation: hertz_force of the same overlaps, net force g[i+1] - g[i] + body force,
+    the closing and next opening half kicks as two additions, the drift; the forces of the
+    current state, the opening half kick and drift first, the last step's closing half kick
+    alone. tracked[q * LANES + lane], q = 0..5: the largest wall force, its step, the
+    trapezoid sum, the previous dynamic wall force, the dynamic wall force before and at the
+    arrival; arrival_step[lane] the arrival's step (-1: not yet)."""
+    n = z.size // LANES
+    m = (n - 1) * LANES  # contact entries
+    top, below = z[:m], z[LANES:]  # the upper and lower body of every contact
+    contacts = g[LANES:LANES + m]
+    upper, lower = g[LANES:], g[:n * LANES]  # g[i + 1] and g[i] of every body
+    last = z[m:]  # the bottom body of each chain
+    for s in range(first, stop + 1):
+        for j in range(m):
+            contacts[j] = reference.hertz_force(k[j], contact_length[j] - (top[j] - below[j]))
+        for lane in range(LANES):
+            w = reference.hertz_force(k_wall[lane], bottom[lane] - last[lane])
+            wall[lane] = w
+            g[m + LANES + lane] = w
+        if s == first:  # the forces of the current state: opening half kick and drift
+            for j in range(n * LANES):
+                v[j] += kick[j] * (upper[j] - lower[j] + body_force[j])
+                z[j] += dt * v[j]
+            continue
         if s == stop:
-            for i in range(n):
-                f[i] = reference.net_force(g, body_force, i)
-                v[i] += kick[i] * f[i]
+            for j in range(n * LANES):
+                v[j] += kick[j] * (upper[j] - lower[j] + body_force[j])
         else:
-            for i in range(n):
-                fi = reference.net_force(g, body_force, i)
-                f[i] = fi
-                v[i] += kick[i] * fi
-                v[i] += kick[i] * fi
-                z[i] += dt * v[i]
-        if wall > largest:
-            largest, at = wall, s
-        x = wall - wall0
-        area += previous + x
-        if arrived < 0 and x >= level:
-            arrived = s
-            tracked[4], tracked[5] = previous, x
-        previous = x
-    tracked[0], tracked[1], tracked[2], tracked[3] = largest, at, area, previous
-    arrival_step[0] = arrived
+            for j in range(n * LANES):
+                fj = upper[j] - lower[j] + body_force[j]
+                v[j] += kick[j] * fj
+                v[j] += kick[j] * fj
+                z[j] += dt * v[j]
+        for lane in range(LANES):
+            w = wall[lane]
+            if w > tracked[lane]:
+                tracked[lane] = w
+                tracked[LANES + lane] = s
+            x = w - wall0[lane]
+            tracked[2 * LANES + lane] += tracked[3 * LANES + lane] + x
+            if arrival_step[lane] < 0 and x >= level:
+                arrival_step[lane] = s
+                tracked[4 * LANES + lane] = tracked[3 * LANES + lane]
+                tracked[5 * LANES + lane] = x
+            tracked[3 * LANES + lane] = x
 
 
 @njit(cache=True, parallel=True)
-def _advance(z, v, f, g, kick, dt, contact_length, k, k_wall, bottom, body_force, first, stop,
-             level, wall0, tracked, arrival_step):
-    """_advance_chain on every chain (first axis of every array), the chains over the cores."""
-    for c in prange(z.shape[0]):
-        _advance_chain(z[c], v[c], f[c], g[c], kick[c], dt, contact_length[c], k[c], k_wall[c],
-                       bottom[c], body_force[c], first, stop, level, wall0[c], tracked[c],
-                       arrival_step[c])
+def _advance(z, v, kick, dt, contact_length, k, k_wall, bottom, body_force, first, stop, level,
+             wall0, g, wall, tracked, arrival_step):
+    """_advance_block on every block (first axis of every array), the blocks over the cores."""
+    for b in prange(z.shape[0]):
+        _advance_block(z[b], v[b], kick[b], dt, contact_length[b], k[b], k_wall[b], bottom[b],
+                       body_force[b], first, stop, level, wall0[b], g[b], wall[b], tracked[b],
+                       arrival_step[b])
 
 
 @njit(cache=True)
 def _initial_forces(z, v, g, contact_length, k, k_wall, bottom, wall0):
+    """The forces of every chain's initial state (one row per chain), g as reference._forces
+    fills it, and each chain's wall force at t = 0."""
     for c in range(z.shape[0]):
         wall0[c] = reference._forces(z[c], v[c], contact_length[c], k[c], k_wall[c], bottom[c],
                                      None, 0.0, g[c])[0]
@@ -161,7 +182,10 @@ def simulate(models: list[ChainModel], stop_time_s: float | None = None,
     if steps < 1:
         raise ValueError(f"stop_time_s {stop_time_s} is shorter than one timestep ({dt} s)")
     n, count = models[0].n_bodies, len(models)
-    stack = lambda per_chain: np.ascontiguousarray([per_chain(m) for m in models])  # noqa: E731
+    blocks = -(-count // LANES)
+    padded = models + [models[-1]] * (blocks * LANES - count)  # the last block filled with
+    # copies of the last chain, integrated and discarded
+    stack = lambda per_chain: np.ascontiguousarray([per_chain(m) for m in padded])  # noqa: E731
     z, v = stack(lambda m: m.position), stack(lambda m: m.velocity)  # copies: advanced in place
     kick = stack(lambda m: 0.5 * 1.0 * dt / m.mass)  # as reference: 0.5 w dt / m, w = 1
     contact_length = stack(lambda m: m.radius[:-1] + m.radius[1:])
@@ -171,13 +195,18 @@ def simulate(models: list[ChainModel], stop_time_s: float | None = None,
     # changes no nonzero force. So one compiled version serves every mix of effects.
     k_wall = stack(lambda m: 0.0 if m.wall is None else m.wall.stiffness)
     body_force = stack(lambda m: np.zeros(n) if m.body_force() is None else m.body_force())
-    f, g = np.zeros((count, n)), np.zeros((count, n + 1))
-    wall0 = np.zeros(count)
+    g = np.zeros((blocks * LANES, n + 1))
+    wall0 = np.zeros(blocks * LANES)
     _initial_forces(z, v, g, contact_length, k, k_wall, bottom, wall0)
     start_forces = g.copy()
-    tracked = np.zeros((count, 6))
+    tracked = np.zeros((blocks * LANES, 6))
     tracked[:, 0] = wall0  # the peak starts at the wall force at t = 0, as reference's does
-    arrival_step = np.full((count, 1), -1, dtype=np.int64)
+    arrival_step = np.full(blocks * LANES, -1, dtype=np.int64)
+    soa = [_lanes(x, blocks) for x in (z, v, kick, contact_length, k, k_wall, bottom, body_force,
+                                        wall0, g, tracked, arrival_step)]
+    z_b, v_b, kick_b, length_b, k_b, wall_k_b, bottom_b, force_b, wall0_b, g_b, tracked_b, \
+        arrival_b = soa
+    wall_b = np.zeros((blocks, LANES))
 
     before = numba.get_num_threads()
     if threads is not None:
@@ -187,17 +216,20 @@ def simulate(models: list[ChainModel], stop_time_s: float | None = None,
         while first < steps:
             stop = min(steps, first + CHUNK_STEPS)
             began = time.perf_counter()
-            _advance(z, v, f, g, kick, dt, contact_length, k, k_wall, bottom, body_force, first,
-                     stop, arrival_level_N, wall0, tracked, arrival_step)
+            _advance(z_b, v_b, kick_b, dt, length_b, k_b, wall_k_b, bottom_b, force_b, first, stop,
+                     arrival_level_N, wall0_b, g_b, wall_b, tracked_b, arrival_b)
             elapsed += time.perf_counter() - began
             first = stop
     finally:
         numba.set_num_threads(before)
 
+    z, v, g = (_chains(x, blocks, count, n) for x in (z_b, v_b, g_b))
+    tracked = _chains(tracked_b, blocks, count, 6)
+    arrival_step, wall0 = arrival_b.reshape(-1)[:count], wall0[:count]
     largest, at = tracked[:, 0], tracked[:, 1].astype(np.int64)
     arrival = np.full(count, np.nan)
-    for i in np.flatnonzero(arrival_step[:, 0] >= 0):  # metrics._crossing's interpolation, on steps
-        s, (low, high) = int(arrival_step[i, 0]), tracked[i, 4:6]
+    for i in np.flatnonzero(arrival_step >= 0):  # metrics._crossing's interpolation, on steps
+        s, (low, high) = int(arrival_step[i]), tracked[i, 4:6]
         t_before, t_at = (s - 1) * dt, s * dt
         arrival[i] = t_before + (arrival_level_N - low) / (high - low) * (t_at - t_before)
     ends = _end_trajectories(models, z, v, start_forces, g, steps, dt, largest, at, elapsed)
@@ -205,6 +237,18 @@ def simulate(models: list[ChainModel], stop_time_s: float | None = None,
                     impulse_N_s=0.5 * dt * tracked[:, 2], arrival_time_s=arrival,
                     arrival_level_N=arrival_level_N, end_time_s=steps * dt, steps=steps,
                     timestep_s=dt, wall_clock_s=elapsed, end=ends)
+
+
+def _lanes(per_chain: np.ndarray, blocks: int) -> np.ndarray:
+    """Chains x values (or chains) to the kernel's layout: per block a flat row, value-major,
+    chain innermost (element i * LANES + lane)."""
+    rows = per_chain.reshape(blocks, LANES, -1)
+    return np.ascontiguousarray(rows.transpose(0, 2, 1).reshape(blocks, -1))
+
+
+def _chains(per_block: np.ndarray, blocks: int, count: int, values: int) -> np.ndarray:
+    """_lanes undone: the first `count` chains x `values`."""
+    return per_block.reshape(blocks, values, LANES).transpose(0, 2, 1).reshape(-1, values)[:count]
 
 
 def _end_trajectories(models, z, v, start_forces, end_forces, steps, dt, largest, at, elapsed):

@@ -34,16 +34,20 @@ loadings:
     base_scene: double_container_solitary   # striker, drop height, gravity, wall, timestep
     window: {stop_time: 1.0e-2}
     # (a) Every arrangement of at most max_blocks blocks (runs of one material), in jobs of
-    # `batch` candidates.
-    exhaustive: {max_blocks: 5, batch: 700}
-    # (b) Simulated annealing over all bead orders: independent starts (one job each; seeds
-    # seed, seed+1, ...), one move per iteration, the temperature (on the logarithm of the
-    # objective) falling geometrically.
+    # `batch` candidates: 57 541 of at most 7 blocks.
+    exhaustive: {max_blocks: 7, batch: 2000}
+    # (b) Independent starts over all bead orders (one job each; seeds seed, seed+1, ...):
+    # parallel tempering of `replicas` replicas at temperatures (on the logarithm of the
+    # objective) geometric from initial to final, `sweeps` sweeps of one move per replica and
+    # exchanges between neighbouring temperatures; then, with polish, steepest descent from
+    # the start's best over every order one move away, until none is better.
     annealing:
       starts: 8
-      iterations: 1000
+      replicas: 8
+      sweeps: 400
       seed: 1
       temperature: {initial: 0.2, final: 0.002}
+      polish: true
   # The 63 g striker: chaotic after a few ms, so each arrangement is judged on realisations
   # drawn as inputs/studies/ensembles.yaml draws them (striker speed 1 %, bead masses), the
   # same draws for every arrangement, by their median wall peak; the written scenes run the
@@ -53,8 +57,12 @@ loadings:
     window: {stop_time: 1.0e-2}
     ensemble: {realisations: 8, lammps_realisations: 4, statistic: median}
     exhaustive: {max_blocks: 4, batch: 110}
+    # A candidate costs 8 realisations of 10^6 steps here: a few tempering sweeps and no
+    # polish (a neighbourhood is ~500 candidates, ~3 min each on one core).
     annealing:
       starts: 4
-      iterations: 60
+      replicas: 4
+      sweeps: 15
       seed: 1
       temperature: {initial: 0.2, final: 0.005}
+      polish: false

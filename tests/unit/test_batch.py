@@ -108,3 +108,27 @@ def test_chains_of_different_lengths_or_timesteps_are_refused_with_the_reason(ma
         batch.simulate([short, other_dt])
     with pytest.raises(ValueError, match="at least one"):
         batch.simulate([])
+
+
+def test_chains_over_several_blocks_are_each_the_single_chain_kernels_to_the_bit():
+    # 11 chains: a full block of batch.LANES = 8 and a part-filled one (padded with copies of
+    # the last chain, dropped): random orders of the double container's beads, 1 ms
+    from dataclasses import replace
+    base = scenes.load(paths.scene_file("double_container_solitary")).with_run(duration=1e-3)
+    kinds = {s.material.name: s for s in base.chain}
+    rng = np.random.default_rng(4)
+    models = []
+    for i in range(11):
+        order = rng.permutation(["steel316"] * 22 + ["ptfe"] * 10)
+        cuts = [0] + [j for j in range(1, 32) if order[j] != order[j - 1]] + [32]
+        runs = tuple(replace(kinds[order[a]], count=b - a) for a, b in zip(cuts[:-1], cuts[1:], strict=True))
+        models.append(chain.build(replace(base, name=f"random_{i}", chain=runs)))
+    assert len(models) > batch.LANES and len(models) % batch.LANES
+    run = batch.simulate(models, threads=1)
+    for i, model in enumerate(models):
+        traj = reference.simulate(model)
+        # exact: per chain the same arithmetic in the same order, whatever its lane and block
+        assert run.wall_peak_N[i] == observables.step_wall_peak(traj)[0]
+        assert np.array_equal(run.end[i].position_m[-1], traj.position_m[-1])
+        assert np.array_equal(run.end[i].velocity_m_s[-1], traj.velocity_m_s[-1])
+        assert np.array_equal(run.end[i].contact_force_N[-1], traj.contact_force_N[-1])

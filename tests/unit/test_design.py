@@ -119,11 +119,13 @@ def test_an_ensemble_loading_judges_the_median_of_the_same_draws(tiny_design):
 
 def test_the_annealing_with_a_fixed_seed_is_reproducible(tiny_design):
     config, search, _, _ = tiny_design
+    spec = config["loadings"]["solitary"]["annealing"]
     for start in search["loadings"]["solitary"]["annealing"]["starts_best"]:
-        again = design_search.anneal(config, "solitary", start["start"],
-                                     design_search.Evaluator(config, "solitary", threads=1))
+        again = design_search.temper(spec, start["start"],
+                                     design_search.Evaluator(config, "solitary", threads=1), 6, 3)
         assert again["best"] == start["best"]
-        assert again["objective"] == start["objective"]  # exact: same runs
+        assert again["signed"] == start["objective"]  # exact: same runs (wall peak: sign +1)
+        assert again["tempered"] == start["tempered"]
 
 
 def test_the_ranking_beats_or_matches_every_evaluated_candidate(tiny_design):
@@ -150,7 +152,7 @@ def test_the_ranking_beats_or_matches_every_evaluated_candidate(tiny_design):
     (lambda d: d["loadings"]["solitary"]["window"].update(stop_time=1.0e-7),
      "loadings.solitary.window.stop_time"),
     (lambda d: d["loadings"]["shock"]["ensemble"].update(statistic="mode"), "statistic"),
-    # 10^4 realisations of each of 2 x 10^6 annealing proposals: thousands of hours
+    # 10^4 realisations of each of 2 x 10^6 tempering proposals: thousands of hours
     (lambda d: d["loadings"]["shock"].update(ensemble={"realisations": 10000, "statistic": "median",
                                                        "lammps_realisations": 2}) or
      d["loadings"]["shock"]["annealing"].update(iterations=1_000_000),
@@ -204,5 +206,5 @@ def test_the_default_study_validates():
     for spec in config["loadings"].values():
         assert spec["base"].run.duration == pytest.approx(1e-2, rel=1e-15)  # the window, as given
     jobs = design.jobs(config)
-    # 2101 arrangements in batches of 700, then one job per annealing start
-    assert jobs["solitary"] == ["000", "001", "002", "003"] + [f"anneal_{k}" for k in range(8)]
+    # 57 541 arrangements of at most 7 blocks in batches of 2000, then one job per start
+    assert jobs["solitary"] == [f"{b:03d}" for b in range(29)] + [f"anneal_{k}" for k in range(8)]

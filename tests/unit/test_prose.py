@@ -171,11 +171,19 @@ def design_case():
         search["loadings"][loading] = {
             "base_scene": f"double_container_{loading}", "window_s": 1e-3, "ensemble": ensemble,
             "candidates": 31, "chain_runs": 37, "kernel_s": 0.3, "jobs_wall_clock_s": 1.5,
+            "candidates_per_s": {"evaluation": 90.0, "kernel": 103.3,
+                                 "chain_runs_per_kernel_s": 123.3},
+            "objective": "wall_peak",
             "space": {"orders": 56, "exhaustive": {"max_blocks": 4, "candidates": 16,
                                                    "closed_form": 16, "best": "P1-S5-P2-S1"}},
-            "annealing": {"starts": 2, "iterations": 8,
-                          "starts_best": [{"arrangement": "S2-P1-S3-P2-S1", "objective": 1.797}],
-                          "same_best": {"starts": 1}, "near_best": {"starts": 2, "tolerance_rel": 0.02}},
+            "annealing": {"starts": 2, "replicas": 2, "sweeps": 4, "polish": True,
+                          "temperature": {"initial": 0.2, "final": 0.01},
+                          "starts_best": [{"arrangement": "S2-P1-S3-P2-S1", "objective": 1.8},
+                                          {"arrangement": "S2-P1-S3-P1-S2", "objective": 1.85}],
+                          "same_best": {"starts": 1}, "near_best": {"starts": 1, "tolerance_rel": 0.01},
+                          "spread": {"lowest": 1.8, "highest": 1.85, "best": 1.8,
+                                     "excess_rel": [0.0, 0.05 / 1.8],
+                                     "largest_excess_rel": 0.05 / 1.8}},
             "ranking": ranking,
             "scenes": {name: {"timestep": {"used_timestep_s": 3.125e-8, "verified": True}}
                        for name in names}}
@@ -220,6 +228,18 @@ def test_the_design_section_says_what_the_engines_were_compared_on(design):
     assert rows["shock", 2]["agree_in_distribution"] is None
     assert "not one distribution (a p-value at most 0.05)" in text
     assert "no two-sample test (fewer than 2 LAMMPS realisations)" in text
+
+
+def test_the_design_section_states_the_starts_spread_and_the_best_from_the_record(design):
+    _, record, text = design
+    check(text)
+    # the made-up starts ended on 1.8 and 1.85 N, the best 1.8 N; its reference wall peak 1.8 N
+    # against the double container's 2.1 N (the fourth scene's 1.8 + 0.3): 0.857 x
+    assert ("the 2 starts ended between 1.8 and 1.85 N (at most 2.8% above the best): 1 on the "
+            "overall best and 1 within 1% of it. The best, arrangement 1, has 0.857 x the double "
+            "container's wall peak in the reference (0.857 x in LAMMPS)."
+            ) in " ".join(record["paragraph"])
+    assert "90 candidates simulated per second of one core's evaluation" in " ".join(text.split())
 
 
 def test_the_ranking_csv_names_what_each_agreement_was_judged_on(design):

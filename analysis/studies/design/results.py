@@ -224,13 +224,33 @@ def paragraph(config: dict, search: dict, gathered: dict) -> list[str]:
                 f"the engines agree on the wall peak only up to the horizon ({apart}): that peak "
                 f"is one sample of a chaotic evolution, not a property of the arrangement the "
                 f"search can vouch for.")
-        starts = merged["annealing"]
-        out.append(
-            f"The exhaustive search over at most {merged['space']['exhaustive']['max_blocks']} "
-            f"blocks found {merged['space']['exhaustive']['best']}; of {len(starts['starts_best'])} "
-            f"annealing starts, {starts['same_best']['starts']} ended on the overall best and "
-            f"{starts['near_best']['starts']} within {starts['near_best']['tolerance_rel']:.0%} of it.")
+        out.append(convergence(config, merged, best))
     return out
+
+
+def convergence(config: dict, merged: dict, best: dict) -> str:
+    """The sentence on whether the search converged, from the merged search and the verified
+    best row: the exhaustive best, where the starts ended (their spread, how many on the
+    overall best and within NEAR_BEST_REL of it) and the best as a fraction of the first
+    yardstick's wall peak in both engines."""
+    starts, exhaustive = merged["annealing"], merged["space"]["exhaustive"]
+    spread = starts["spread"]
+    unit = " N" if merged["objective"] == "wall_peak" else ""
+    label = "double_container" if "double_container" in config["yardsticks"] else \
+        next(iter(config["yardsticks"]))
+    fraction = {e: 1.0 / best[f"{e}_reduction_vs_{label}"] for e in ("reference", "lammps")}
+    text = (f"The exhaustive search over at most {exhaustive['max_blocks']} blocks "
+            f"({exhaustive['candidates']} arrangements) found {exhaustive['best']}; ")
+    if spread is None:
+        return text + "no start was run."
+    return text + (
+        f"the {len(starts['starts_best'])} starts ended between {spread['lowest']:.4g} and "
+        f"{spread['highest']:.4g}{unit} (at most {spread['largest_excess_rel']:.1%} above the "
+        f"best): {starts['same_best']['starts']} on the overall best and "
+        f"{starts['near_best']['starts']} within {starts['near_best']['tolerance_rel']:.0%} of "
+        f"it. The best, {best['arrangement']}, has {fraction['reference']:.3f} x the "
+        f"{label.replace('_', ' ')}'s wall peak in the reference ({fraction['lammps']:.3f} x in "
+        f"LAMMPS).")
 
 
 def figure_scenes(config: dict, search: dict) -> list[tuple[str, str]]:

@@ -7,15 +7,30 @@ analysis.engines.batch (the single-chain kernel's arithmetic to the bit) and mea
 analysis.measure.batch_outcomes; an ensemble loading keeps its statistic (e.g. the median)
 of each measure over the realisations, and the realisations' wall peaks.
 
-Simulated annealing over the full space of bead orders: moves swap one stiff and one soft
-bead (any two positions; these reach every order of the inventory) or, with equal
-probability, move one block boundary by one bead (an adjacent swap: the local change of a
-block's length, which the exhaustive results show matters most). Metropolis acceptance on
-the logarithm of the objective (so a temperature is a relative change), the temperature
-falling geometrically; independent starts from random orders (seeds seed, seed + 1, ...);
-repeated arrangements are looked up, not re-run. Annealing rather than a genetic algorithm:
-the objective is cheap (about 9 ms per solitary candidate per core) but rugged, and single
-moves keep the inventory and the constraint exactly, with no repair step.
+Each start searches the full space of bead orders by parallel tempering (replica-exchange
+Monte Carlo: Swendsen and Wang, Phys. Rev. Lett. 57, 2607 (1986); Geyer 1991; Earl and Deem,
+Phys. Chem. Chem. Phys. 7, 3910 (2005)), then polishes its best by steepest descent:
+- moves (propose): a block boundary shifted by one bead (an adjacent swap, the local change of
+  a block's length), a stiff and a soft bead swapped (any two positions: these alone reach
+  every order of the inventory), or one bead taken out and put back elsewhere (a block, or
+  the beads between, moved by one), each with probability 1/3; every move keeps the
+  inventory and the steel on the wall exactly, with no repair step;
+- energy: the logarithm of the objective (so a temperature is a relative change);
+- replicas at temperatures geometric from `initial` to `final` (ladder), one proposal each
+  per sweep, all evaluated in one batched call, Metropolis acceptance at each replica's
+  temperature, then exchanges of neighbouring replicas (even pairs on even sweeps, odd on
+  odd) accepted with min(1, exp((1/T_hot - 1/T_cold)(E_hot - E_cold))): a replica that
+  finds a good basin hot hands it down to the cold ones, which refine it, and the hot ones
+  keep the search from freezing in the first basin, as a falling temperature does;
+- polish (descend): from the best the replicas found, every order one move away evaluated in
+  one batched call and the best taken, until none is better: each start ends on a local
+  minimum of all three moves; optionally kicks: a few random moves from the start's best and
+  a descent again, kept if lower (iterated local search: Lourenco, Martin and Stuetzle, in
+  Handbook of Metaheuristics, 2003).
+Independent starts from random orders (seeds seed, seed + 1, ...); repeated arrangements are
+looked up, not re-run. A start is deterministic: its seed fixes every proposal and acceptance.
+Tempering rather than a genetic algorithm: the objective is cheap (a few ms per solitary
+candidate per core) but rugged, and single moves keep the constraints exactly.
 """
 
 import math
@@ -31,7 +46,8 @@ from analysis.studies.design.space import ANNEAL, OBJECTIVES, SOFT, STIFF, scene
 
 SAME_BEST_REL = 1e-12  # starts "agree" within this: the same arrangement gives bit-equal values;
 # distinct arrangements differ by far more than round-off (checked on the ranking's gaps)
-NEAR_BEST_REL = 0.02   # and "come near" within 2 %, the spread of a few block-length changes
+NEAR_BEST_REL = 0.01   # and "come near" within 1 %: issue 22's convergence criterion (6 of 8
+# solitary starts within 1 % of the best)
 LATE_PEAK = 0.9  # a wall peak after this fraction of the window is flagged: the pulse may not
 # have reached the wall in full by the window's end, so the judged peak may be low
 CHAINS_PER_CALL = 1024  # chains integrated per batched call: bounded memory
@@ -40,19 +56,25 @@ STATISTICS = {"median": np.median, "mean": np.mean, "p90": lambda a: np.quantile
 
 
 class Evaluator:
-    """Measures of arrangements under one loading, each simulated once (batched), in a lookup."""
+    """Measures of arrangements under one loading, each simulated once (batched), in a lookup;
+    what the search calls: evaluate(orders) -> signed objectives (sign * objective, smaller is
+    better), with steel_on_the_wall the constraint its moves keep. simulated counts the
+    arrangements simulated, evaluate_s the time spent on them (models built, the kernel,
+    measures), kernel_s the kernel's part."""
 
     def __init__(self, config: dict, loading: str, threads: int | None = None):
         self.config, self.loading, self.threads = config, loading, threads
         self.key, self.sign = OBJECTIVES[config["objective"]]
+        self.steel_on_the_wall = config["steel_on_the_wall"]
         ensemble = config["loadings"][loading].get("ensemble")
         self.statistic = ensemble["statistic"] if ensemble else None
         self.values: dict[str, dict] = {}
         self.simulated = self.chain_runs = 0
-        self.kernel_s = 0.0
+        self.kernel_s = self.evaluate_s = 0.0
 
     def __call__(self, orders) -> list[float]:
         """Signed objective (smaller is better) of each order; new ones simulated together."""
+        began = time.perf_counter()
         new = list(dict.fromkeys(o for o in orders if o not in self.values))
         runs = design.runs_per_candidate(self.config, self.loading)
         per_call = max(1, CHAINS_PER_CALL // runs)
@@ -73,6 +95,7 @@ class Evaluator:
             for i, order in enumerate(part):
                 rows = slice(i * runs, (i + 1) * runs)
                 self.values[order] = self._summary({k: c[rows] for k, c in columns.items()})
+        self.evaluate_s += time.perf_counter() - began
         return [self.signed(o) for o in orders]
 
     def _summary(self, runs: dict) -> dict:
@@ -87,49 +110,143 @@ class Evaluator:
 
 
 def random_order(rng, n_stiff: int, n_soft: int, steel_on_the_wall: bool) -> str:
+    """A uniformly random order of the inventory (the bottom bead stiff when steel must be on
+    the wall)."""
     beads = np.array([STIFF] * (n_stiff - (1 if steel_on_the_wall else 0)) + [SOFT] * n_soft)
     rng.shuffle(beads)
     return "".join(beads) + (STIFF if steel_on_the_wall else "")
 
 
-def propose(rng, order: str, steel_on_the_wall: bool) -> str:
-    """One move (module docstring): a boundary shift or a stiff-soft swap; the bottom bead
-    stays when steel must be on the wall."""
+def energy(signed: float) -> float:
+    """What the search's temperatures act on: the logarithm of the objective's magnitude,
+    oriented so that smaller is better (signed objectives are positive when minimised and
+    negative when maximised), so a temperature is a relative change."""
+    return math.log(signed) if signed > 0.0 else -math.log(-signed)
+
+
+def _swap(order: str, i: int, j: int) -> str:
     beads = list(order)
-    movable = len(beads) - (1 if steel_on_the_wall else 0)
-    if rng.random() < 0.5:
-        edges = [i for i in range(movable - 1) if beads[i] != beads[i + 1]]
-        i = edges[rng.integers(len(edges))]
-        beads[i], beads[i + 1] = beads[i + 1], beads[i]
-    else:
-        stiff = [i for i in range(movable) if beads[i] == STIFF]
-        soft = [i for i in range(movable) if beads[i] == SOFT]
-        i, j = stiff[rng.integers(len(stiff))], soft[rng.integers(len(soft))]
-        beads[i], beads[j] = beads[j], beads[i]
+    beads[i], beads[j] = beads[j], beads[i]
     return "".join(beads)
 
 
-def anneal(config: dict, loading: str, start: int, evaluate: Evaluator) -> dict:
-    """One annealing start (seed + start), evaluated one proposal at a time."""
-    spec, wall = config["loadings"][loading]["annealing"], config["steel_on_the_wall"]
+def _relocate(order: str, i: int, j: int) -> str:
+    """The bead at position i taken out and put back at position j (the beads between move
+    by one)."""
+    beads = list(order)
+    beads.insert(j, beads.pop(i))
+    return "".join(beads)
+
+
+def _movable(order: str, steel_on_the_wall: bool) -> int:
+    return len(order) - (1 if steel_on_the_wall else 0)
+
+
+def propose(rng, order: str, steel_on_the_wall: bool) -> str:
+    """One random move (module docstring), each kind with probability 1/3: a block boundary
+    shifted by one bead, a stiff and a soft bead swapped, or one bead relocated; the bottom
+    bead stays when steel must be on the wall."""
+    movable = _movable(order, steel_on_the_wall)
+    kind = rng.integers(3)
+    if kind == 0:
+        edges = [i for i in range(movable - 1) if order[i] != order[i + 1]]
+        i = edges[rng.integers(len(edges))]
+        return _swap(order, i, i + 1)
+    if kind == 1:
+        stiff = [i for i in range(movable) if order[i] == STIFF]
+        soft = [i for i in range(movable) if order[i] == SOFT]
+        return _swap(order, stiff[rng.integers(len(stiff))], soft[rng.integers(len(soft))])
+    while True:  # a relocation that changes the order (moving a bead within its block does not)
+        i, j = (int(x) for x in rng.integers(movable, size=2))
+        moved = _relocate(order, i, j)
+        if moved != order:
+            return moved
+
+
+def neighbours(order: str, steel_on_the_wall: bool) -> list[str]:
+    """Every order one move of propose away (swaps of a stiff and a soft bead, which include
+    the boundary shifts, and relocations of one bead), each once, sorted; not the order
+    itself."""
+    movable = _movable(order, steel_on_the_wall)
+    out = {_swap(order, i, j) for i in range(movable) for j in range(movable)
+           if order[i] == STIFF and order[j] == SOFT}
+    out |= {_relocate(order, i, j) for i in range(movable) for j in range(movable) if i != j}
+    out.discard(order)
+    return sorted(out)
+
+
+def ladder(initial: float, final: float, replicas: int) -> list[float]:
+    """The replicas' temperatures, geometric from initial (the hottest) to final; one replica
+    runs at final."""
+    if replicas == 1:
+        return [final]
+    return [initial * (final / initial) ** (r / (replicas - 1)) for r in range(replicas)]
+
+
+def descend(order: str, value: float, evaluate) -> tuple[str, float, int]:
+    """Steepest descent from an order of signed objective `value`: each step evaluates every
+    neighbour (one batched call) and moves to the best, the first in sorted order on a tie,
+    until none is better; returns the local minimum, its value and the steps taken.
+    evaluate(orders) gives signed objectives (Evaluator, or any such callable)."""
+    steps = 0
+    while True:
+        around = neighbours(order, evaluate.steel_on_the_wall)
+        values = evaluate(around)
+        i = int(np.argmin(values))  # the first of equal minima
+        if values[i] >= value:
+            return order, value, steps
+        order, value, steps = around[i], values[i], steps + 1
+
+
+def temper(spec: dict, start: int, evaluate, n_stiff: int, n_soft: int) -> dict:
+    """One start of the search (module docstring): parallel tempering of spec['replicas']
+    replicas from random orders (seed spec['seed'] + start), spec['sweeps'] sweeps of one
+    proposal per replica (evaluated together) and one round of exchanges between neighbouring
+    temperatures, then, with spec['polish'], steepest descent from the best found, and, with
+    spec['kicks'] (count, moves), that many times: `moves` random moves from the start's best
+    and a descent from there, kept if it ends lower (iterated local search). The signed
+    objectives are evaluate's (smaller is better); returns the start's record."""
+    wall = evaluate.steel_on_the_wall
     rng = np.random.default_rng(spec["seed"] + start)
-    current = random_order(rng, config["stiff"].count, config["soft"].count, wall)
-    value = evaluate([current])[0]
-    best, best_value, accepted = current, value, 0
-    t0, t1, steps = spec["temperature"]["initial"], spec["temperature"]["final"], spec["iterations"]
-    for it in range(steps):
-        t = t0 * (t1 / t0) ** (it / max(1, steps - 1))
-        proposal = propose(rng, current, wall)
-        new = evaluate([proposal])[0]
-        # log of the magnitude: a temperature is a relative change; the sign says the sense
-        delta = math.log(abs(new) / abs(value)) * (1.0 if new > 0 else -1.0)
-        if delta <= 0.0 or rng.random() < math.exp(-delta / t):
-            current, value, accepted = proposal, new, accepted + 1
-            if value < best_value:
-                best, best_value = current, value
-    return {"start": start, "seed": spec["seed"] + start, "best": best,
-            "objective": evaluate.sign * best_value, "accepted_moves": accepted,
-            "proposals": steps + 1}
+    temperatures = ladder(spec["temperature"]["initial"], spec["temperature"]["final"],
+                          spec["replicas"])
+    states = [random_order(rng, n_stiff, n_soft, wall) for _ in temperatures]
+    values = list(evaluate(states))
+    first = int(np.argmin(values))
+    best, best_value = states[first], values[first]
+    accepted = exchanged = 0
+    for sweep in range(spec["sweeps"]):
+        proposals = [propose(rng, s, wall) for s in states]
+        for r, (new, t) in enumerate(zip(evaluate(proposals), temperatures, strict=True)):
+            delta = energy(new) - energy(values[r])
+            if delta <= 0.0 or rng.random() < math.exp(-delta / t):
+                states[r], values[r], accepted = proposals[r], new, accepted + 1
+                if new < best_value:
+                    best, best_value = proposals[r], new
+        for r in range(sweep % 2, len(temperatures) - 1, 2):  # even pairs, then odd pairs
+            hot, cold = temperatures[r], temperatures[r + 1]
+            exponent = (1.0 / hot - 1.0 / cold) * (energy(values[r]) - energy(values[r + 1]))
+            if exponent >= 0.0 or rng.random() < math.exp(exponent):
+                states[r], states[r + 1] = states[r + 1], states[r]
+                values[r], values[r + 1] = values[r + 1], values[r]
+                exchanged += 1
+    tempered, tempered_value, steps = best, best_value, 0
+    if spec["polish"]:
+        best, best_value, steps = descend(best, best_value, evaluate)
+    kicks = spec.get("kicks", {"count": 0, "moves": 0})
+    improved = 0
+    for _ in range(kicks["count"]):  # iterated local search from the start's best
+        kicked = best
+        for _ in range(kicks["moves"]):
+            kicked = propose(rng, kicked, wall)
+        found, value, taken = descend(kicked, evaluate([kicked])[0], evaluate)
+        steps += taken
+        if value < best_value:
+            best, best_value, improved = found, value, improved + 1
+    return {"start": start, "seed": spec["seed"] + start, "best": best, "signed": best_value,
+            "tempered": tempered, "tempered_signed": tempered_value, "polish_steps": steps,
+            "kicks_improved": improved, "accepted_moves": accepted, "exchanges": exchanged,
+            "proposals": len(temperatures) * (spec["sweeps"] + 1)}
 
 
 def exhaustive_batch(config: dict, loading: str, batch: int) -> list[str]:
@@ -149,12 +266,15 @@ def run_job(config: dict, loading: str, job: str, threads: int | None = None) ->
     record = {"loading": loading, "job": job}
     if job.startswith(ANNEAL):
         record["kind"] = "annealing"
-        record["annealing"] = anneal(config, loading, int(job[len(ANNEAL):]), evaluate)
+        started = temper(config["loadings"][loading]["annealing"], int(job[len(ANNEAL):]),
+                         evaluate, config["stiff"].count, config["soft"].count)
+        record["annealing"] = {**started, "objective": evaluate.sign * started["signed"]}
     else:
         record["kind"] = "exhaustive"
         evaluate(exhaustive_batch(config, loading, int(job)))
     return {**record, "candidates": evaluate.values, "simulated": evaluate.simulated,
             "chain_runs": evaluate.chain_runs, "kernel_s": evaluate.kernel_s,
+            "evaluate_s": evaluate.evaluate_s,
             "wall_clock_s": time.perf_counter() - began}
 
 
@@ -202,17 +322,45 @@ def merge(config: dict, loading: str, parts: list[dict]) -> dict:
         "annealing": {**{k: v for k, v in spec["annealing"].items()},
                       "starts_best": [{**s, "arrangement": design.label(s["best"])} for s in starts],
                       "same_best": {"tolerance_rel": SAME_BEST_REL, "starts": sum(same)},
-                      "near_best": {"tolerance_rel": NEAR_BEST_REL, "starts": sum(near)}},
+                      "near_best": {"tolerance_rel": NEAR_BEST_REL, "starts": sum(near)},
+                      "spread": start_spread(starts, overall, sign)},
         "candidates": len(values),
         "simulated": sum(p["simulated"] for p in parts),
         "chain_runs": sum(p["chain_runs"] for p in parts),
         "kernel_s": sum(p["kernel_s"] for p in parts),
+        "evaluate_s": sum(p["evaluate_s"] for p in parts),
         "jobs_wall_clock_s": sum(p["wall_clock_s"] for p in parts),
+        "candidates_per_s": throughput(parts),
         "ranking": [{"rank": r, "order": o, "arrangement": design.label(o),
                      "blocks": len(design.blocks(o)), **values[o],
                      "peak_late_in_window": values[o]["wall_peak_time_s"] > LATE_PEAK * window}
                     for r, o in enumerate(ranking[:config["best"]], start=1)],
     }
+
+
+def start_spread(starts: list[dict], overall_signed: float, sign: float) -> dict | None:
+    """Where the starts ended: the lowest and highest objective (as judged, not signed) and
+    each start's excess over the overall best, relative (0 for a start on the best); None
+    without starts."""
+    if not starts:
+        return None
+    ends = [s["objective"] for s in starts]
+    excess = [(sign * e - overall_signed) / abs(overall_signed) for e in ends]
+    return {"lowest": min(ends), "highest": max(ends), "best": sign * overall_signed,
+            "excess_rel": excess, "largest_excess_rel": max(excess)}
+
+
+def throughput(parts: list[dict]) -> dict:
+    """Candidates simulated per second of one core's evaluation (models built, the batched
+    kernel, measures; the jobs run on one thread each unless given more), per second of the
+    kernel alone, and chain runs per kernel second, over the given jobs."""
+    simulated = sum(p["simulated"] for p in parts)
+    runs = sum(p["chain_runs"] for p in parts)
+    evaluate_s = sum(p["evaluate_s"] for p in parts)
+    kernel_s = sum(p["kernel_s"] for p in parts)
+    return {"evaluation": simulated / evaluate_s if evaluate_s else None,
+            "kernel": simulated / kernel_s if kernel_s else None,
+            "chain_runs_per_kernel_s": runs / kernel_s if kernel_s else None}
 
 
 def written_scenes(config: dict, loading: str, merged: dict) -> dict:

@@ -20,10 +20,11 @@ floor(b/2) blocks; each material's beads are split into its blocks in C(n - 1, p
 (compositions of n into p positive parts), so ``count_block_arrangements`` is a sum of
 products of binomials (steel on the wall: the last block is steel). The full space of bead
 orders (``count_orders``: C(n_S + n_P - 1, n_P) with steel on the wall, 44 352 165 for
-22 + 10) is searched by simulated annealing (design_search).
+22 + 10) is searched from independent starts, each parallel tempering then a polish by
+steepest descent (analysis.studies.design.search).
 
 Work is split into jobs (``jobs``): the exhaustive space in batches of ``exhaustive.batch``
-candidates (``000``, ``001``, ...) and one job per annealing start (``anneal_0``, ...), each a
+candidates (``000``, ``001``, ...) and one job per start (``anneal_0``, ...), each a
 Snakemake job writing results/design/<loading>/batches/<job>.json, merged into one ranking.
 """
 
@@ -47,6 +48,8 @@ OBJECTIVES = {"wall_peak": ("wall_peak_N", 1.0), "impulse": ("impulse_N_s", 1.0)
               "arrival": ("arrival_time_s", -1.0), "soft_energy": ("soft_energy_J", -1.0)}
 MAX_HOURS = 4.0  # a loading's search estimated (one core) to take longer is refused: its jobs
 # share the cores, so this is at most a few hours of wall clock
+POLISH_STEPS = 5  # descent steps of a start's polish in the cost estimate: 1-4 were taken
+# from the tempering's best on the solitary loading
 DRAW_STREAM = "design"  # the bead-mass draws' stream name: one for every candidate (see module)
 
 
@@ -103,8 +106,8 @@ def load_config(path=paths.DESIGN_STUDY, scenes_dir=paths.SCENES, materials_path
         if hours > MAX_HOURS:
             raise InputError(path, f"loadings.{name}.exhaustive.max_blocks", f"the search would "
                              f"take about {hours:.3g} h of one core (analysis.engines.cost), over "
-                             f"the limit of {MAX_HOURS:g} h", "give fewer blocks, annealing "
-                             "iterations or realisations")
+                             f"the limit of {MAX_HOURS:g} h", "give fewer blocks, starts, "
+                             "replicas, sweeps or realisations, or no polish")
     return out
 
 
@@ -120,12 +123,18 @@ def check_loading(config: dict, config_path, loading: str, ensemble: bool = Fals
 
 def search_seconds(config: dict, loading: str) -> float:
     """The estimated reference time of one loading's search on one core (s): every exhaustive
-    candidate and every annealing proposal, times its realisations."""
+    candidate, every tempering proposal and POLISH_STEPS neighbourhoods of each start's
+    polish (at most (n_S + n_P)^2 neighbours each), times its realisations; repeated
+    arrangements (looked up, not re-run) make it an upper end."""
     spec = config["loadings"][loading]
-    candidates = count_block_arrangements(config["stiff"].count, config["soft"].count,
-                                          spec["exhaustive"]["max_blocks"],
+    n_stiff, n_soft = config["stiff"].count, config["soft"].count
+    start = spec["annealing"]
+    candidates = count_block_arrangements(n_stiff, n_soft, spec["exhaustive"]["max_blocks"],
                                           config["steel_on_the_wall"]) \
-        + spec["annealing"]["starts"] * (spec["annealing"]["iterations"] + 1)
+        + start["starts"] * (start["replicas"] * (start["sweeps"] + 1)
+                             + (POLISH_STEPS * (n_stiff + n_soft) ** 2 if start["polish"] else 0)
+                             + start.get("kicks", {"count": 0})["count"] * POLISH_STEPS
+                             * (n_stiff + n_soft) ** 2)
     scene = scene_of(config, loading, STIFF * config["stiff"].count + SOFT * config["soft"].count)
     return candidates * runs_per_candidate(config, loading) * cost.seconds(scene, "reference")
 
