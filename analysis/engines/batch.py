@@ -42,21 +42,26 @@ from analysis.model.chain import ChainModel
 
 ARRIVAL_LEVEL_N = 0.1  # N, default level of the dynamic wall force that marks the arrival
 CHUNK_STEPS = 200_000  # steps per chain between returns to Python (Ctrl-C; ~0.1-0.3 s)
-LANES = 8  # chains per block, the chain index innermost: two AVX2 vectors of doubles per body
-# (measured against 4 and 16: benchmarks/batch.py)
+LANES = 4  # chains per block, the chain index innermost: one AVX2 vector of doubles per row
+# (8 and 16 measured no faster, and pad a small call with more copies: benchmarks/batch.py)
 
 
 @njit(cache=True)
-def _advance_block(z, v, kick, dt, contact_length, k, k_wall, bottom, body_force, first, stop,
-                   level, wall0, g, wall, tracked, arrival_step):
+def _advance_block(z, v, kick, dt, contact_length, k, body_force, first, stop, level, wall0, g,
+                   tracked, arrival_step):
     """Advance the LANES chains of one block from step `first` to step `stop`, in place.
 
     Layout (structure of arrays): every per-body array is flat, body-major, chain innermost,
-    element i * LANES + lane (z, v, kick, body_force: n bodies; contact_length, k: n - 1
-    contacts; g: n + 1 rows as reference._forces fills it, row 0 zero, row c + 1 contact c,
-    row n the wall); per-chain arrays (k_wall, bottom, wall0, wall) have LANES entries. Each
-    loop of a step is one flat loop over bodies x lanes, whose offsets (LANES, a constant)
-    LLVM sees, so it vectorises them across the chains (vsqrtpd on four chains at once).
+    element i * LANES + lane. z has n + 1 rows, the last a fixed zero (the wall's face), so
+    that the wall is contact n - 1 of n: contact_length and k have n rows, the last the bottom
+    bead's radius and the wall's stiffness (0 without a wall), and the wall's overlap is
+    contact_length - (z[n-1] - 0), the same number as reference's bottom - z[n-1]. v, kick,
+    body_force have n rows; g has n + 1 rows as reference._forces fills it (row 0 zero, row
+    c + 1 contact c, row n the wall). Each loop of a step is one flat loop over rows x lanes
+    reading each array at offsets that are multiples of LANES (a constant), so LLVM sees
+    every access to one array as one pointer and vectorises the loop across the chains with
+    few enough runtime overlap checks (views of one array at other offsets count as other
+    pointers: too many checks, and the loop stays scalar).
 
     Per chain the arithmetic is that of reference._integrate between two samples, operation
     for operation: hertz_force of the same overlaps, net force g[i+1] - g[i] + body force,
@@ -65,55 +70,52 @@ def _advance_block(z, v, kick, dt, contact_length, k, k_wall, bottom, body_force
     alone. tracked[q * LANES + lane], q = 0..5: the largest wall force, its step, the
     trapezoid sum, the previous dynamic wall force, the dynamic wall force before and at the
     arrival; arrival_step[lane] the arrival's step (-1: not yet)."""
-    n = z.size // LANES
-    m = (n - 1) * LANES  # contact entries
-    top, below = z[:m], z[LANES:]  # the upper and lower body of every contact
-    contacts = g[LANES:LANES + m]
-    upper, lower = g[LANES:], g[:n * LANES]  # g[i + 1] and g[i] of every body
-    last = z[m:]  # the bottom body of each chain
+    bodies = v.size  # n bodies x LANES
+    wall = bodies  # row n of g: the wall force of each lane
     for s in range(first, stop + 1):
-        for j in range(m):
-            contacts[j] = reference.hertz_force(k[j], contact_length[j] - (top[j] - below[j]))
-        for lane in range(LANES):
-            w = reference.hertz_force(k_wall[lane], bottom[lane] - last[lane])
-            wall[lane] = w
-            g[m + LANES + lane] = w
+        # One pass per step over rows x lanes: row i's contact (with the row below, or the wall)
+        # from positions not yet drifted, then body i kicked by it and by row i - 1's, which
+        # the previous row computed before drifting; so every force is of the step's
+        # positions, as in separate passes (a dependence at distance LANES, which LLVM sees).
         if s == first:  # the forces of the current state: opening half kick and drift
-            for j in range(n * LANES):
-                v[j] += kick[j] * (upper[j] - lower[j] + body_force[j])
+            for j in range(bodies):
+                g[j + LANES] = reference.hertz_force(k[j], contact_length[j] - (z[j] - z[j + LANES]))
+                v[j] += kick[j] * (g[j + LANES] - g[j] + body_force[j])
                 z[j] += dt * v[j]
             continue
-        if s == stop:
-            for j in range(n * LANES):
-                v[j] += kick[j] * (upper[j] - lower[j] + body_force[j])
+        if s == stop:  # the closing half kick alone
+            for j in range(bodies):
+                g[j + LANES] = reference.hertz_force(k[j], contact_length[j] - (z[j] - z[j + LANES]))
+                v[j] += kick[j] * (g[j + LANES] - g[j] + body_force[j])
         else:
-            for j in range(n * LANES):
-                fj = upper[j] - lower[j] + body_force[j]
+            for j in range(bodies):
+                g[j + LANES] = reference.hertz_force(k[j], contact_length[j] - (z[j] - z[j + LANES]))
+                fj = g[j + LANES] - g[j] + body_force[j]
                 v[j] += kick[j] * fj
                 v[j] += kick[j] * fj
                 z[j] += dt * v[j]
-        for lane in range(LANES):
-            w = wall[lane]
-            if w > tracked[lane]:
-                tracked[lane] = w
-                tracked[LANES + lane] = s
+        for lane in range(LANES):  # selects, not branches: the lanes vectorise too
+            w = g[wall + lane]
+            larger = w > tracked[lane]
+            tracked[lane] = w if larger else tracked[lane]
+            tracked[LANES + lane] = s if larger else tracked[LANES + lane]
+            previous = tracked[3 * LANES + lane]
             x = w - wall0[lane]
-            tracked[2 * LANES + lane] += tracked[3 * LANES + lane] + x
-            if arrival_step[lane] < 0 and x >= level:
-                arrival_step[lane] = s
-                tracked[4 * LANES + lane] = tracked[3 * LANES + lane]
-                tracked[5 * LANES + lane] = x
+            tracked[2 * LANES + lane] += previous + x
+            arrives = (arrival_step[lane] < 0.0) & (x >= level)
+            arrival_step[lane] = s if arrives else arrival_step[lane]
+            tracked[4 * LANES + lane] = previous if arrives else tracked[4 * LANES + lane]
+            tracked[5 * LANES + lane] = x if arrives else tracked[5 * LANES + lane]
             tracked[3 * LANES + lane] = x
 
 
 @njit(cache=True, parallel=True)
-def _advance(z, v, kick, dt, contact_length, k, k_wall, bottom, body_force, first, stop, level,
-             wall0, g, wall, tracked, arrival_step):
+def _advance(z, v, kick, dt, contact_length, k, body_force, first, stop, level, wall0, g,
+             tracked, arrival_step):
     """_advance_block on every block (first axis of every array), the blocks over the cores."""
     for b in prange(z.shape[0]):
-        _advance_block(z[b], v[b], kick[b], dt, contact_length[b], k[b], k_wall[b], bottom[b],
-                       body_force[b], first, stop, level, wall0[b], g[b], wall[b], tracked[b],
-                       arrival_step[b])
+        _advance_block(z[b], v[b], kick[b], dt, contact_length[b], k[b], body_force[b], first,
+                       stop, level, wall0[b], g[b], tracked[b], arrival_step[b])
 
 
 @njit(cache=True)
@@ -201,12 +203,14 @@ def simulate(models: list[ChainModel], stop_time_s: float | None = None,
     start_forces = g.copy()
     tracked = np.zeros((blocks * LANES, 6))
     tracked[:, 0] = wall0  # the peak starts at the wall force at t = 0, as reference's does
-    arrival_step = np.full(blocks * LANES, -1, dtype=np.int64)
-    soa = [_lanes(x, blocks) for x in (z, v, kick, contact_length, k, k_wall, bottom, body_force,
-                                        wall0, g, tracked, arrival_step)]
-    z_b, v_b, kick_b, length_b, k_b, wall_k_b, bottom_b, force_b, wall0_b, g_b, tracked_b, \
-        arrival_b = soa
-    wall_b = np.zeros((blocks, LANES))
+    arrival_step = np.full(blocks * LANES, -1.0)  # a step number (exact in a float), -1: none
+    # the kernel's layout: the wall as the last contact, against a fixed zero row of z
+    zero = np.zeros((blocks * LANES, 1))
+    z_b, v_b, kick_b, length_b, k_b, force_b, wall0_b, g_b, tracked_b, arrival_b = (
+        _lanes(x, blocks) for x in (np.hstack([z, zero]), v, kick,
+                                    np.hstack([contact_length, bottom[:, None]]),
+                                    np.hstack([k, k_wall[:, None]]), body_force, wall0, g,
+                                    tracked, arrival_step))
 
     before = numba.get_num_threads()
     if threads is not None:
@@ -216,19 +220,19 @@ def simulate(models: list[ChainModel], stop_time_s: float | None = None,
         while first < steps:
             stop = min(steps, first + CHUNK_STEPS)
             began = time.perf_counter()
-            _advance(z_b, v_b, kick_b, dt, length_b, k_b, wall_k_b, bottom_b, force_b, first, stop,
-                     arrival_level_N, wall0_b, g_b, wall_b, tracked_b, arrival_b)
+            _advance(z_b, v_b, kick_b, dt, length_b, k_b, force_b, first, stop, arrival_level_N,
+                     wall0_b, g_b, tracked_b, arrival_b)
             elapsed += time.perf_counter() - began
             first = stop
     finally:
         numba.set_num_threads(before)
 
-    z, v, g = (_chains(x, blocks, count, n) for x in (z_b, v_b, g_b))
-    tracked = _chains(tracked_b, blocks, count, 6)
+    z, v = _chains(z_b, blocks, count, n + 1)[:, :n], _chains(v_b, blocks, count, n)
+    g, tracked = _chains(g_b, blocks, count, n + 1), _chains(tracked_b, blocks, count, 6)
     arrival_step, wall0 = arrival_b.reshape(-1)[:count], wall0[:count]
     largest, at = tracked[:, 0], tracked[:, 1].astype(np.int64)
     arrival = np.full(count, np.nan)
-    for i in np.flatnonzero(arrival_step >= 0):  # metrics._crossing's interpolation, on steps
+    for i in np.flatnonzero(arrival_step >= 0.0):  # metrics._crossing's interpolation, on steps
         s, (low, high) = int(arrival_step[i]), tracked[i, 4:6]
         t_before, t_at = (s - 1) * dt, s * dt
         arrival[i] = t_before + (arrival_level_N - low) / (high - low) * (t_at - t_before)

@@ -421,8 +421,10 @@ def design_job(config_path, loading: str, job: str, out, threads: int | None = N
                          f"use one of its jobs ({', '.join(names[loading][:3])}, ...)")
     record = design_search.run_job(config, loading, job, threads)
     write_json(out, record)
+    rate = design_search.throughput([record])["evaluation"]
     progress.note(f"design: {loading}/{job}: {record['simulated']} candidates "
-                  f"({record['chain_runs']} runs) in {record['wall_clock_s']:.3g} s")
+                  f"({record['chain_runs']} runs) in {record['wall_clock_s']:.3g} s"
+                  + (f", {rate:.1f} candidates simulated per s" if rate else ""))
     return record
 
 
@@ -463,8 +465,15 @@ def design_rank(config_path, parts, out_dir) -> dict:
                     timestep=scene.run.timestep), row)}
         search["loadings"][loading] = merged
         best = merged["ranking"][0]
-        progress.note(f"design: {loading}: {merged['candidates']} candidates; best "
-                      f"{best['arrangement']} wall peak {best['wall_peak_N']:.4g} N")
+        spread, rate = merged["annealing"]["spread"], merged["candidates_per_s"]["evaluation"]
+        progress.note(f"design: {loading}: {merged['candidates']} candidates"
+                      + (f" ({rate:.1f} simulated per s)" if rate else "")
+                      + f"; best {best['arrangement']} wall peak {best['wall_peak_N']:.4g} N"
+                      + (f"; starts ended {spread['lowest']:.4g}-{spread['highest']:.4g}, "
+                         f"{merged['annealing']['near_best']['starts']} of "
+                         f"{len(merged['annealing']['starts_best'])} within "
+                         f"{merged['annealing']['near_best']['tolerance_rel']:.0%} of the best"
+                         if spread else ""))
     search["provenance"] = provenance.record(config_path, paths.MATERIALS)
     write_json(out_dir / paths.DESIGN_SEARCH, search)
     return search

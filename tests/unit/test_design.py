@@ -155,7 +155,7 @@ def test_the_ranking_beats_or_matches_every_evaluated_candidate(tiny_design):
     # 10^4 realisations of each of 2 x 10^6 tempering proposals: thousands of hours
     (lambda d: d["loadings"]["shock"].update(ensemble={"realisations": 10000, "statistic": "median",
                                                        "lammps_realisations": 2}) or
-     d["loadings"]["shock"]["annealing"].update(iterations=1_000_000),
+     d["loadings"]["shock"]["annealing"].update(sweeps=1_000_000),
      "loadings.shock.exhaustive.max_blocks"),
 ])
 def test_a_bad_study_key_is_one_line_naming_the_file_and_key(tmp_path, change, key):
