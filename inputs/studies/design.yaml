@@ -34,8 +34,9 @@ loadings:
     base_scene: double_container_solitary   # striker, drop height, gravity, wall, timestep
     window: {stop_time: 1.0e-2}
     # (a) Every arrangement of at most max_blocks blocks (runs of one material), in jobs of
-    # `batch` candidates: 57 541 of at most 7 blocks.
-    exhaustive: {max_blocks: 7, batch: 2000}
+    # `batch` candidates: 9661 of at most 6 blocks (57 541 of at most 7: about 11 min more of
+    # one core at ~85 candidates/s).
+    exhaustive: {max_blocks: 6, batch: 2000}
     # (b) Independent starts over all bead orders (one job each; seeds seed, seed+1, ...):
     # parallel tempering of `replicas` replicas at temperatures (on the logarithm of the
     # objective) geometric from initial to final, `sweeps` sweeps of one move per replica and
@@ -44,9 +45,10 @@ loadings:
     annealing:
       starts: 8
       replicas: 8
-      sweeps: 400
+      sweeps: 1000
       seed: 1
-      temperature: {initial: 0.2, final: 0.002}
+      # the good local minima differ by 1-7 % (log 0.01-0.07): the ladder spans that scale
+      temperature: {initial: 0.06, final: 0.002}
       polish: true
   # The 63 g striker: chaotic after a few ms, so each arrangement is judged on realisations
   # drawn as inputs/studies/ensembles.yaml draws them (striker speed 1 %, bead masses), the
