@@ -6,7 +6,7 @@ gravity, wall and run), prints chain-steps per second of
   the end (its bare step, no output), and reference.simulate as a run uses it (samples every
   output interval, trajectory not kept);
 - the batched kernel (analysis.engines.batch: wall peak, impulse, arrival, end state), on 1
-  and on 2 threads;
+  and (unless NUMBA_NUM_THREADS=1) on 2 threads;
 each the best and the median of `repeats` calls (the machine is shared: the best is the least
 disturbed), and the ratios of the bests to the single-chain kernel's.
 Run: .venv/bin/python benchmarks/batch.py [chains] [repeats]."""
@@ -91,7 +91,7 @@ def main(count: int = 64, repeats: int = 7) -> None:
                    repeats)
     measure("reference.simulate, loop (samples, not kept)", lambda: simulate_loop(models),
             chain_steps, repeats, base)
-    for threads in (1, 2):
+    for threads in range(1, min(2, numba.config.NUMBA_NUM_THREADS) + 1):  # NUMBA_NUM_THREADS=1: one
         measure(f"batch kernel, {threads} thread(s)",
                 lambda t=threads: batch.simulate(models, threads=t).wall_clock_s,
                 chain_steps, repeats, base)
