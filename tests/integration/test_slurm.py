@@ -44,7 +44,10 @@ TIMEOUT_S = 300
 # Fields (of summary.json, comparison.json, Trajectory) that differ between any two runs of the
 # same numbers: the wall-clock times (a design job's kernel_s too), and the provenance (the
 # date, the command's absolute path).
-VOLATILE = {"wall_clock_s", "kernel_s", "provenance"}
+# what differs between two runs of the same code: timings (at any depth of a record) and
+# the provenance (dates, command lines)
+VOLATILE = {"wall_clock_s", "kernel_s", "evaluate_s", "jobs_wall_clock_s", "candidates_per_s",
+            "provenance"}
 
 
 def _running() -> bool:
@@ -82,7 +85,7 @@ def _run(work, *args):
 def _same_json(a, b, where):
     if isinstance(a, dict):
         assert isinstance(b, dict) and set(a) == set(b), where
-        for key in a:
+        for key in set(a) - VOLATILE:
             _same_json(a[key], b[key], f"{where}.{key}")
     elif isinstance(a, list):
         assert isinstance(b, list) and len(a) == len(b), where
@@ -118,8 +121,7 @@ def test_a_scene_through_the_slurm_profile_gives_the_local_numbers(tmp_path, slu
                 assert np.array_equal(x, y, equal_nan=field.type is np.ndarray), f"{target}: {field.name}"
         elif target.endswith(".json"):
             a, b = (json.loads(p.read_text()) for p in (mine, theirs))
-            _same_json({k: v for k, v in a.items() if k not in VOLATILE},
-                       {k: v for k, v in b.items() if k not in VOLATILE}, target)
+            _same_json(a, b, target)
         else:  # the twin's signals.csv: text written from the same doubles
             assert mine.read_bytes() == theirs.read_bytes(), target
 
