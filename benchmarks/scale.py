@@ -13,11 +13,15 @@ Step counts shrink as N grows (each run's loop is about a second); the whole ben
 takes one to two minutes. Timings on a shared 2-core machine are noisy (another job may
 hold a core): each figure is the smallest of --repeats runs.
 
+LAMMPS is always the lammps wheel's (its MPICH runs the 2-rank column): a command of the
+user's (GRANULAR_CONTAINERS_LMP) is set aside here, with a line saying so, since its launcher,
+not this benchmark, sets its ranks.
 Run: .venv/bin/python benchmarks/scale.py [--out scale.csv] [--repeats 3] [--sizes 32 1000]
 """
 
 import argparse
 import csv
+import os
 import sys
 import tempfile
 from dataclasses import replace
@@ -147,6 +151,8 @@ def main(argv=None) -> None:
     parser.add_argument("--sizes", type=int, nargs="+", default=list(SIZES),
                         help=f"chain lengths in beads (default {' '.join(map(str, SIZES))})")
     args = parser.parse_args(argv)
+    if os.environ.pop(paths.LMP_VARIABLE, None):
+        print(f"{paths.LMP_VARIABLE} set aside: this benchmark times the lammps wheel's LAMMPS")
     rows: list[dict] = []
     paper_chain(max(3, args.repeats), rows)
     bare = against_size(args.sizes, args.repeats, rows)

@@ -8,8 +8,9 @@ from analysis.pipeline.dependencies import module_files, step_files
 from analysis.plots.captions import SCENE_FIGURES, scene_caption
 from analysis.setup.scenes import load as load_scene
 
-# The LAMMPS command of the configuration (lammps.command), passed to every step that runs
-# LAMMPS as --lmp-config: --lmp and GRANULAR_CONTAINERS_LMP take precedence over it in the step
+# The LAMMPS command of the configuration (lammps.command), passed as --lmp-config to every
+# step that runs LAMMPS but the cost benchmark (which times the wheel's): --lmp and
+# GRANULAR_CONTAINERS_LMP take precedence over it in the step
 # (analysis.engines.lammps.installation). A changed command changes the rules' params, so
 # Snakemake reruns their jobs; a changed environment variable does not.
 LMP_CONFIG = config.get("lammps", {}).get("command")

@@ -158,3 +158,17 @@ def test_the_record_names_command_path_version_and_source(monkeypatch, tmp_path)
                       "launcher": os.path.realpath(sys.executable)}
     assert provenance.record(lammps=record)["lammps"] == record
     assert "lammps" not in provenance.record()  # a reference run's provenance names none
+
+
+def test_a_relative_path_is_made_absolute_since_lammps_runs_in_its_work_folder(tmp_path,
+                                                                                monkeypatch):
+    program = tmp_path / "bin" / "lmp"
+    program.parent.mkdir()
+    program.write_text("#!/bin/sh\n")
+    program.chmod(0o755)
+    monkeypatch.chdir(tmp_path)
+    installation.use(flag="bin/lmp -sf omp")
+    choice = installation.chosen()
+    assert choice.words == (str(program), "-sf", "omp") and choice.key == "bin/lmp -sf omp"
+    installation.use(flag="sh -c true")  # a program on PATH stays a name
+    assert installation.chosen().words[0] == "sh"

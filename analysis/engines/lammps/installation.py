@@ -27,6 +27,7 @@ import os
 import re
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
 from dataclasses import dataclass, field
@@ -162,9 +163,12 @@ def _located(source: str, where: str, key: str, line: str) -> Choice:
         raise InputError(where, key, f"not a command line: {exc}", fix) from None
     if not words:
         raise InputError(where, key, "the command is empty", fix)
-    if shutil.which(words[0]) is None:
+    found = shutil.which(words[0])
+    if found is None:
         raise InputError(where, key, f"{words[0]!r} is not an executable file nor a program "
                          "on PATH", fix)
+    if os.sep in words[0]:  # a path: absolute, since LAMMPS runs in its work folder
+        words = (os.path.abspath(found), *words[1:])
     return Choice(words, source, where, key)
 
 
@@ -227,10 +231,17 @@ class Installation:
 def _help_text(words: tuple[str, ...], env: tuple | None) -> tuple[int, str]:
     """The exit status and the output (stdout, then stderr) of the command with -h, in the
     environment given (its items; None: the driver's): run once per command and process."""
-    done = subprocess.run([*words, "-h"], capture_output=True, text=True, errors="replace",
-                          env=None if env is None else dict(env), timeout=HELP_TIMEOUT_S,
-                          stdin=subprocess.DEVNULL)
-    return done.returncode, done.stdout + done.stderr
+    # its own session, ended whole on a timeout: a launcher's ranks must not outlive it
+    proc = subprocess.Popen([*words, "-h"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            stdin=subprocess.DEVNULL, text=True, errors="replace",
+                            env=None if env is None else dict(env), start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=HELP_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise
+    return proc.returncode, out + err
 
 
 def _executable(words: tuple[str, ...]) -> tuple[str, str | None]:

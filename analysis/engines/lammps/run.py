@@ -11,6 +11,7 @@ ERROR line.
 
 import ctypes
 import os
+import shlex
 import signal
 import subprocess
 import sys
@@ -109,9 +110,13 @@ def run(workdir: Path, ranks: int = 1, on_step: Callable[[int], None] | None = N
     # Its own process group, ended with the driver: a killed or interrupted simulate must
     # not leave lmp (and the MPI processes it starts) running and writing dumps. An error
     # or Ctrl-C ends the group (_end); a SIGKILL of the driver, the parent-death signal.
-    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, start_new_session=True,
-                            env=env, preexec_fn=_dies_with(os.getpid()))
+    try:
+        proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, start_new_session=True,
+                                env=env, preexec_fn=_dies_with(os.getpid()))
+    except OSError as exc:  # checked before (installation), but gone or changed since
+        raise EngineError(f"LAMMPS could not be started in {workdir} ({shlex.join(cmd)}): "
+                          f"{exc.strerror or exc}") from None
     try:
         while True:
             try:  # retried after a timeout, communicate loses no output
