@@ -119,15 +119,19 @@ class Trajectory:
         with f:
             _check_layout(f, path)
             found = {}
-            for name, (element, _) in SAMPLED.items():
-                if element in f:
-                    value = f[f"{element}/value"]
-                    found[name] = value[:, :, 2] if value.ndim == 3 else value[()]
-            found["time_s"] = f[f"{SAMPLED['position_m'][0]}/time"][()]
-            for name, (dataset, _) in SCALARS.items():
-                value = f["parameters"][dataset]
-                found[name] = (value.asstr()[()] if h5py.check_string_dtype(value.dtype)
-                               else value[()].item())
+            try:
+                for name, (element, _) in SAMPLED.items():
+                    if element in f:
+                        value = f[f"{element}/value"]
+                        found[name] = value[:, :, 2] if value.ndim == 3 else value[()]
+                found["time_s"] = f[f"{SAMPLED['position_m'][0]}/time"][()]
+                for name, (dataset, _) in SCALARS.items():
+                    value = f["parameters"][dataset]
+                    found[name] = (value.asstr()[()] if h5py.check_string_dtype(value.dtype)
+                                   else value[()].item())
+            except KeyError as exc:  # a damaged file: an object of the layout missing
+                raise InputError(path, "", f"an object of the layout is missing ({exc})",
+                                 REWRITE) from None
         return cls(**found)
 
 

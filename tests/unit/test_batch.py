@@ -111,7 +111,7 @@ def test_chains_of_different_lengths_or_timesteps_are_refused_with_the_reason(ma
 
 
 def test_chains_over_several_blocks_are_each_the_single_chain_kernels_to_the_bit():
-    # 11 chains: a full block of batch.LANES = 8 and a part-filled one (padded with copies of
+    # 11 chains: full blocks of batch.LANES (4) and a part-filled one (padded with copies of
     # the last chain, dropped): random orders of the double container's beads, 1 ms
     from dataclasses import replace
     base = scenes.load(paths.scene_file("double_container_solitary")).with_run(duration=1e-3)

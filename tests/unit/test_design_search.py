@@ -125,7 +125,7 @@ def test_the_spread_says_how_far_each_start_ended_above_the_best():
     assert search.start_spread([], 0.61, 1.0) is None
 
 
-def test_the_default_studys_exhaustive_space_is_every_arrangement_of_at_most_seven_blocks():
+def test_every_arrangement_of_the_default_inventory_in_at_most_seven_blocks_is_counted_once():
     # sum over b <= 7 blocks of C(21, p_S - 1) C(9, p_P - 1), steel on the wall
     assert design.count_block_arrangements(22, 10, 7, True) == 57_541
     listed = list(design.block_arrangements(22, 10, 7, True))

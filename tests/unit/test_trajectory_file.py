@@ -192,3 +192,20 @@ def test_a_file_it_did_not_write_is_refused_in_one_line(make_model, tmp_path):
     result = run_cli("signals", scene, old, "--out", tmp_path / "out")
     assert result.returncode == 2, result.stderr
     assert result.stderr.count("\n") == 1 and "trajectory.npz" in result.stderr
+
+
+def test_the_formats_page_states_the_chunking_the_writer_uses():
+    words = " ".join(SECTION.split())
+    assert f"up to {trajectory.SERIES_COLUMNS} bodies" in words
+    assert f"chunks of {trajectory.SERIES} samples" in words
+
+
+def test_a_damaged_file_missing_an_object_of_the_layout_is_one_line(make_model, tmp_path):
+    model, traj = damped_run(make_model)
+    path = tmp_path / "t.h5md"
+    traj.save(path, model)
+    with h5py.File(path, "a") as f:
+        del f["parameters/steps"]
+    with pytest.raises(InputError, match=r"t\.h5md: .*missing.*; fix: rerun") as error:
+        Trajectory.load(path)
+    assert "\n" not in str(error.value)

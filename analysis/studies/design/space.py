@@ -96,6 +96,11 @@ def load_config(path=paths.DESIGN_STUDY, scenes_dir=paths.SCENES, materials_path
         raise InputError(path, "inventory[1].material", "both entries are the same material",
                          "give two different materials")
     stiff, soft = sorted(items, key=lambda s: -s.material.youngs_modulus)
+    if config["steel_on_the_wall"] and stiff.count < 2:
+        index = items.index(stiff)
+        raise InputError(path, f"inventory[{index}].count", f"{stiff.count} {stiff.material.name} "
+                         "bead, which steel_on_the_wall keeps on the wall: no other stiff bead "
+                         "is left to arrange", "give at least 2, or steel_on_the_wall: false")
     yardsticks = {label_: scenes.load(_scene_path(path, f"yardsticks.{label_}", stem, scenes_dir),
                                       materials_path).chain
                   for label_, stem in config["yardsticks"].items()}
