@@ -152,6 +152,9 @@ def test_the_ranking_beats_or_matches_every_evaluated_candidate(tiny_design):
     (lambda d: d["loadings"]["solitary"]["window"].update(stop_time=1.0e-7),
      "loadings.solitary.window.stop_time"),
     (lambda d: d["loadings"]["shock"]["ensemble"].update(statistic="mode"), "statistic"),
+    # a window that ends before any pulse reaches the wall: every wall peak 0
+    (lambda d: d["loadings"]["solitary"]["window"].update(stop_time=2.5e-5),
+     "loadings.solitary.window.stop_time"),
     # one steel bead, kept on the wall: the moves would have no stiff bead to move
     (lambda d: d["inventory"][0].update(count=1), "inventory[0].count"),
     # 10^4 realisations of each of 2 x 10^6 tempering proposals: thousands of hours

@@ -35,6 +35,7 @@ from itertools import combinations
 from analysis import paths
 from analysis.engines import cost
 from analysis.errors import InputError
+from analysis.model import chain, limits
 from analysis.setup import scenes
 from analysis.setup.materials import load_materials
 from analysis.setup.scenes import Scene, Section
@@ -73,6 +74,12 @@ def load_config(path=paths.DESIGN_STUDY, scenes_dir=paths.SCENES, materials_path
             raise InputError(path, f"{key}.window.stop_time", f"{stop:g} s is not a whole number "
                              f"of the base scene's output intervals of {base.run.output_interval:g} s",
                              "give a multiple of the output interval")
+        arrival = limits.wall_arrival_time(chain.build(base))
+        if arrival is not None and stop < arrival:  # no pulse at the wall: every peak 0
+            raise InputError(path, f"{key}.window.stop_time", f"{stop:g} s ends before the "
+                             f"striker's pulse can reach the wall ({arrival:.3g} s after impact "
+                             "at the earliest): every arrangement's wall peak would be 0",
+                             f"give several times {arrival:.2g} s")
         t = loading["annealing"]["temperature"]
         if t["final"] > t["initial"]:
             raise InputError(path, f"{key}.annealing.temperature.final", "is above the initial "
