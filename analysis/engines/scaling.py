@@ -210,9 +210,10 @@ def measure_lammps(scene: Scene, workdir, ranks: int = 1, dumps: bool = True,
     from analysis.engines.lammps import installation, render, run
     from analysis.model import chain
     workdir = Path(workdir)
+    syntax = installation.current().syntax  # its lmp -h (once per process) is not timed
     start = time.perf_counter()
     model = chain.build(scene)
-    render.render(model, workdir, dumps=dumps, syntax=installation.current().syntax)
+    render.render(model, workdir, dumps=dumps, syntax=syntax)
     render_s = time.perf_counter() - start
     watch = _PeakTree()
     watch.start()
