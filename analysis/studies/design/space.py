@@ -75,11 +75,11 @@ def load_config(path=paths.DESIGN_STUDY, scenes_dir=paths.SCENES, materials_path
                              f"of the base scene's output intervals of {base.run.output_interval:g} s",
                              "give a multiple of the output interval")
         arrival = limits.wall_arrival_time(chain.build(base))
-        if arrival is not None and stop < arrival:  # no pulse at the wall: every peak 0
+        if arrival is not None and stop < arrival:  # no pulse at the wall: a peak of 0
             raise InputError(path, f"{key}.window.stop_time", f"{stop:g} s ends before the "
-                             f"striker's pulse can reach the wall ({arrival:.3g} s after impact "
-                             "at the earliest): every arrangement's wall peak would be 0",
-                             f"give several times {arrival:.2g} s")
+                             f"striker's pulse can reach the wall of the base scene "
+                             f"({arrival:.3g} s after impact at the earliest): its wall peak, and "
+                             "arrangements' like it, would be 0", f"give several times {arrival:.2g} s")
         t = loading["annealing"]["temperature"]
         if t["final"] > t["initial"]:
             raise InputError(path, f"{key}.annealing.temperature.final", "is above the initial "
