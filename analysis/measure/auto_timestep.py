@@ -9,7 +9,7 @@ t_c gives. So the choice is checked: the reference runs the scene at dt and dt/2
 |P(dt) - P(dt/2)| 2^p / (2^p - 1) estimates the error of the wall peak P(dt) (Richardson).
 The step peak also misses the continuous maximum by an amount that depends on where it falls
 between steps, so the estimate can be small by luck; the accuracy study measures how it
-does against the converged answer (tests/test_auto_timestep.py on unseen scenes).
+does against the converged answer (tests/integration/test_auto_timestep.py on unseen scenes).
 If the estimate exceeds the tolerance the timestep shrinks by (tolerance / estimate)^(1/p)
 and the check repeats, at most MAX_CHECKS times and to no less than MIN_FRACTION of the
 model's timestep: a scene that still misses the tolerance (a chaotic one, whose error grows
