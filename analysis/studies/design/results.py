@@ -228,6 +228,12 @@ def paragraph(config: dict, search: dict, gathered: dict) -> list[str]:
     return out
 
 
+def main_yardstick(config: dict) -> str:
+    """The yardstick the best is set against: double_container, else the first named."""
+    return "double_container" if "double_container" in config["yardsticks"] else \
+        next(iter(config["yardsticks"]))
+
+
 def convergence(config: dict, merged: dict, best: dict) -> str:
     """The sentence on whether the search converged, from the merged search and the verified
     best row: the exhaustive best, where the starts ended (their spread, how many on the
@@ -236,8 +242,7 @@ def convergence(config: dict, merged: dict, best: dict) -> str:
     starts, exhaustive = merged["annealing"], merged["space"]["exhaustive"]
     spread = starts["spread"]
     unit = " N" if merged["objective"] == "wall_peak" else ""
-    label = "double_container" if "double_container" in config["yardsticks"] else \
-        next(iter(config["yardsticks"]))
+    label = main_yardstick(config)
     fraction = {e: 1.0 / best[f"{e}_reduction_vs_{label}"] for e in ("reference", "lammps")}
     text = (f"The exhaustive search over at most {exhaustive['max_blocks']} blocks "
             f"({exhaustive['candidates']} arrangements) found {exhaustive['best']}; ")
@@ -256,8 +261,7 @@ def convergence(config: dict, merged: dict, best: dict) -> str:
 def figure_scenes(config: dict, search: dict) -> list[tuple[str, str]]:
     """Per loading, (its best scene, its double-container yardstick) for the space-time maps;
     the first yardstick when none is named double_container."""
-    label = "double_container" if "double_container" in config["yardsticks"] else \
-        next(iter(config["yardsticks"]))
+    label = main_yardstick(config)
     return [(scene_name(loading, 1), scene_name(loading, label)) for loading in search["loadings"]]
 
 

@@ -233,7 +233,7 @@ def temper(spec: dict, start: int, evaluate, n_stiff: int, n_soft: int) -> dict:
     tempered, tempered_value, steps = best, best_value, 0
     if spec["polish"]:
         best, best_value, steps = descend(best, best_value, evaluate)
-    kicks = spec.get("kicks", {"count": 0, "moves": 0})
+    kicks = design.kicks(spec)
     improved = 0
     for _ in range(kicks["count"]):  # iterated local search from the start's best
         kicked = best
@@ -319,7 +319,7 @@ def merge(config: dict, loading: str, parts: list[dict]) -> dict:
                                  "best_values": values.get(best_exhaustive),
                                  "late_peaks": sum(values[o]["wall_peak_time_s"] > LATE_PEAK * window
                                                    for o in exhaustive)}},
-        "annealing": {**{k: v for k, v in spec["annealing"].items()},
+        "annealing": {**spec["annealing"],
                       "starts_best": [{**s, "arrangement": design.label(s["best"])} for s in starts],
                       "same_best": {"tolerance_rel": SAME_BEST_REL, "starts": sum(same)},
                       "near_best": {"tolerance_rel": NEAR_BEST_REL, "starts": sum(near)},

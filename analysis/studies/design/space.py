@@ -133,20 +133,29 @@ def check_loading(config: dict, config_path, loading: str, ensemble: bool = Fals
                          f"use one of {', '.join(names) or '(none)'}")
 
 
+NO_KICKS = {"count": 0, "moves": 0}
+
+
+def kicks(annealing: dict) -> dict:
+    """An annealing spec's kicks (count, moves): none unless it gives them."""
+    return annealing.get("kicks", NO_KICKS)
+
+
 def search_seconds(config: dict, loading: str) -> float:
     """The estimated reference time of one loading's search on one core (s): every exhaustive
     candidate, every tempering proposal and POLISH_STEPS neighbourhoods of each start's
-    polish (at most (n_S + n_P)^2 neighbours each), times its realisations; repeated
+    polish (about (n_S + n_P)^2 neighbours each: the relocations; the swaps add at most
+    n_S n_P), times its realisations; repeated
     arrangements (looked up, not re-run) make it an upper end."""
     spec = config["loadings"][loading]
     n_stiff, n_soft = config["stiff"].count, config["soft"].count
     start = spec["annealing"]
+    polish = POLISH_STEPS * (n_stiff + n_soft) ** 2  # neighbourhoods, each about n^2
     candidates = count_block_arrangements(n_stiff, n_soft, spec["exhaustive"]["max_blocks"],
                                           config["steel_on_the_wall"]) \
         + start["starts"] * (start["replicas"] * (start["sweeps"] + 1)
-                             + (POLISH_STEPS * (n_stiff + n_soft) ** 2 if start["polish"] else 0)
-                             + start.get("kicks", {"count": 0})["count"] * POLISH_STEPS
-                             * (n_stiff + n_soft) ** 2)
+                             + (polish if start["polish"] else 0)
+                             + kicks(start)["count"] * polish)
     scene = scene_of(config, loading, STIFF * config["stiff"].count + SOFT * config["soft"].count)
     return candidates * runs_per_candidate(config, loading) * cost.seconds(scene, "reference")
 
