@@ -114,3 +114,14 @@ def write_study(tmp_path, data=TINY_DESIGN, name="design.yaml"):
     path = tmp_path / name
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
+
+
+def runs_lammps_input(process, lmp: str = "lmp") -> bool:
+    """Whether a process is the LAMMPS executable lmp (a path or a name) running an input:
+    a run's, not the `lmp -h` that runs before it, which may be a zombie about to be reaped
+    when asked (psutil then raises)."""
+    import psutil
+    try:
+        return process.name() == Path(lmp).name and "-in" in process.cmdline()
+    except psutil.Error:
+        return False

@@ -11,6 +11,7 @@ import psutil
 import pytest
 
 from analysis.paths import REPO, SCENES
+from tests.helpers import runs_lammps_input
 
 SCENE = SCENES / "uniform_steel_solitary.yaml"
 
@@ -90,14 +91,9 @@ def _long_lammps_run(start, out):
     proc = start(out, "--engine", "lammps", "--duration", "0.5",  # 5e7 steps
                  "--max-output-gb", "8")  # 4.7 GB estimated (dumps): allowed, lmp is killed first
 
-    def runs_input(child):  # the run's lmp, not its `lmp -h` (maybe a zombie when asked)
-        try:
-            return "lmp" in child.name() and "-in" in child.cmdline()
-        except psutil.Error:
-            return False
-
     def running_lmp():
-        return [c for c in psutil.Process(proc.pid).children(recursive=True) if runs_input(c)]
+        return [c for c in psutil.Process(proc.pid).children(recursive=True)
+                if runs_lammps_input(c)]
     _until(running_lmp, proc, "lmp")
     return proc, running_lmp()
 

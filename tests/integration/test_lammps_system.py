@@ -23,6 +23,7 @@ import yaml
 from analysis import paths
 from analysis.measure import compare
 from analysis.paths import REPO
+from tests.helpers import runs_lammps_input
 
 pytestmark = [pytest.mark.lammps_system, pytest.mark.lammps, pytest.mark.slow]
 
@@ -134,15 +135,6 @@ def _descendants(pid: int) -> list[psutil.Process]:
         return []
 
 
-def _runs_input(process: psutil.Process, lmp: str) -> bool:
-    """Whether the process is lmp running an input: the run's, not the `lmp -h` before it
-    (which may be a zombie, about to be reaped, when asked)."""
-    try:
-        return process.name() == Path(lmp).name and "-in" in process.cmdline()
-    except psutil.Error:
-        return False
-
-
 @pytest.mark.parametrize("ranks", [1, 2])
 def test_sigkill_of_simulate_ends_the_users_lammps_and_its_helpers(debian_lmp, tmp_path, ranks):
     """The user's command, its driver killed with SIGKILL: Debian's lmp alone (an Open MPI
@@ -159,7 +151,7 @@ def test_sigkill_of_simulate_ends_the_users_lammps_and_its_helpers(debian_lmp, t
     try:
         deadline, running = time.time() + 60, []
         while time.time() < deadline and len(running) < ranks:
-            running = [p for p in _descendants(proc.pid) if _runs_input(p, debian_lmp)]
+            running = [p for p in _descendants(proc.pid) if runs_lammps_input(p, debian_lmp)]
             time.sleep(0.2)
         assert len(running) == ranks, f"lmp never ran: {proc.poll()} {_descendants(proc.pid)}"
         time.sleep(1.0)  # past MPI_Init, into the run
