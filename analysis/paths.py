@@ -17,6 +17,7 @@ Outputs go under a results root (``results/`` in the pipeline), laid out as
     <root>/report.md, <root>/report.rst (the HTML report's landing page), <root>/claims.json
     <root>/report/<section>.html   (the HTML report's page of each section of report.md)
     <root>/logs/<scene>/<step>.log
+    <root>/benchmarks/<rule>/<job>.tsv   (Snakemake's measurement of each job: benchmarks/pipeline.py)
     <root>/accuracy/scenes/<scene>.csv, <scene>.json   (the accuracy study, per scene)
     <root>/accuracy/accuracy.csv, converged.json, error_model.json, study.json, cost_vs_n.csv,
                     claims_timestep.json, <figure>.png|.pdf
@@ -196,6 +197,16 @@ def caption(figure: str) -> Path:
 
 def log(root, step: str, scene: str | None = None) -> Path:
     return Path(root) / "logs" / (f"{scene}/{step}.log" if scene else f"{step}.log")
+
+
+def benchmark(root, rule: str, job: str = "job") -> Path:
+    """Snakemake's measurement of one job of a rule (its `benchmark:` file: wall and CPU
+    seconds, peak memory), summarised per rule by benchmarks/pipeline.py."""
+    return benchmarks_dir(root) / rule / f"{job}.tsv"
+
+
+def benchmarks_dir(root) -> Path:
+    return Path(root) / "benchmarks"
 
 
 def accuracy_dir(root) -> Path:

@@ -26,6 +26,8 @@ rule accuracy_scene:
         lmp=LMP,
     log:
         paths.log(R, "accuracy_scene", "{scene}"),
+    benchmark:
+        paths.benchmark(R, "accuracy_scene", "{scene}"),
     conda:
         ENV
     resources:
@@ -47,6 +49,8 @@ rule cost_scaling:
     threads: 2  # alone on a 2-core machine (Snakemake caps it at --cores)
     log:
         paths.log(R, "cost_scaling"),
+    benchmark:
+        paths.benchmark(R, "cost_scaling"),
     conda:
         ENV
     shell:
@@ -73,6 +77,8 @@ rule accuracy:
         out=subpath(output.table, parent=True),
     log:
         paths.log(R, "accuracy"),
+    benchmark:
+        paths.benchmark(R, "accuracy"),
     conda:
         ENV
     shell:

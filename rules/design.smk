@@ -16,6 +16,8 @@ if DESIGN_JOBS:
             job=r"[0-9]+|anneal_[0-9]+",
         log:
             paths.log(R, "design_{job}", "design_{loading}"),
+        benchmark:
+            paths.benchmark(R, "design_job", "{loading}_{job}"),
         conda:
             ENV
         shell:
@@ -36,6 +38,8 @@ if DESIGN_JOBS:
             scenes=[paths.design_scene(R, n) for names in DESIGN_SCENES.values() for n in names],
         log:
             paths.log(R, "design_rank"),
+        benchmark:
+            paths.benchmark(R, "design_rank"),
         conda:
             ENV
         shell:
@@ -57,6 +61,8 @@ if DESIGN_JOBS:
             lmp=LMP,
         log:
             paths.log(R, "design_ensemble", "{scene}"),
+        benchmark:
+            paths.benchmark(R, "design_ensemble", "{scene}"),
         conda:
             ENV
         shell:
@@ -89,6 +95,8 @@ if DESIGN_JOBS:
             ),
         log:
             paths.log(R, "design"),
+        benchmark:
+            paths.benchmark(R, "design"),
         conda:
             ENV
         shell:

@@ -22,6 +22,8 @@ if DISAGREEMENTS:
             pdfs=[paths.disagreement(R, s, "pdf") for s in DISAGREEMENTS],
         log:
             paths.log(R, "disagreements"),
+        benchmark:
+            paths.benchmark(R, "disagreements"),
         conda:
             ENV
         shell:

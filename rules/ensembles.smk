@@ -1,11 +1,13 @@
 # The chaotic scenes as ensembles in both engines.
 
 rule ensembles:
-    # The chaotic scenes (their comparison says so) and the other scenes of the claims that
-    # use them, as ensembles of perturbed realisations in both engines (inputs/studies/
-    # ensembles.yaml); those claims are decided on the ensembles.
+    # The chaotic scenes (where the reference and its perturbed twin part: known before
+    # LAMMPS has run, so the ensembles start beside the LAMMPS runs) and the other scenes of
+    # the claims that use them, as ensembles of perturbed realisations in both engines
+    # (inputs/studies/ensembles.yaml); those claims are decided on the ensembles.
     input:
-        comparisons=[paths.comparison(R, s) for s in SCENES],
+        references=[paths.trajectory(R, s, "reference") for s in SCENES],
+        twins=[paths.signals(R, s, "perturbed") for s in SCENES],
         scenes=[SCENE.format(scene=s) for s in SCENES],
         config=str(paths.ENSEMBLE_STUDY.relative_to(paths.REPO)),
         code=step_files("ensembles"),
@@ -24,6 +26,8 @@ rule ensembles:
     threads: 2
     log:
         paths.log(R, "ensembles"),
+    benchmark:
+        paths.benchmark(R, "ensembles"),
     conda:
         ENV
     shell:

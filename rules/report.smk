@@ -12,6 +12,8 @@ rule claims_timestep:
         scenes=SCENES,
     log:
         paths.log(R, "claims_timestep"),
+    benchmark:
+        paths.benchmark(R, "claims_timestep"),
     conda:
         ENV
     shell:
@@ -71,6 +73,8 @@ rule report:
         pages=PAGES,
     log:
         paths.log(R, "report"),
+    benchmark:
+        paths.benchmark(R, "report"),
     conda:
         ENV
     shell:

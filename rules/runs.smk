@@ -18,6 +18,8 @@ rule reference_run:
         twin=subpath(output.twin_signals, parent=True),
     log:
         paths.log(R, "reference", "{scene}"),
+    benchmark:
+        paths.benchmark(R, "reference_run", "{scene}"),
     conda:
         ENV
     shell:
@@ -50,6 +52,8 @@ rule lammps_run:
         lmp=LMP,
     log:
         paths.log(R, "lammps", "{scene}"),
+    benchmark:
+        paths.benchmark(R, "lammps_run", "{scene}"),
     conda:
         ENV
     resources:
@@ -86,6 +90,8 @@ rule scene_figures:
         out=subpath(output.forces, parent=True),
     log:
         paths.log(R, "scene_figures", "{scene}"),
+    benchmark:
+        paths.benchmark(R, "scene_figures", "{scene}"),
     conda:
         ENV
     shell:
@@ -120,6 +126,8 @@ rule summary_figures:
         figure="|".join(FIGURE_SCENES),
     log:
         paths.log(R, "summary_figures_{figure}"),
+    benchmark:
+        paths.benchmark(R, "summary_figures", "{figure}"),
     conda:
         ENV
     shell:

@@ -47,6 +47,14 @@ def predictability_horizon(reference: pd.DataFrame, perturbed: pd.DataFrame) -> 
     return float(t[max(first - 1, 0)]) if first < t.size else float(t[-1])
 
 
+def predictability(reference: pd.DataFrame, perturbed: pd.DataFrame) -> tuple[float, bool]:
+    """The predictability horizon (s, predictability_horizon) and whether the scene is
+    chaotic: whether the horizon comes before the run's end. The reference and its perturbed
+    twin decide it, not LAMMPS, so it is known once the reference has run."""
+    found = predictability_horizon(reference, perturbed)
+    return found, found < float(reference["time_s"].iloc[-1])
+
+
 def wall_peak_until(table: pd.DataFrame, until: float) -> float:
     """The sampled wall peak (N, observables.wall_peak) of a signals table up to a time (s):
     a chaotic scene's is compared up to its predictability horizon."""
@@ -69,7 +77,7 @@ def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFra
     if not np.array_equal(lammps["time_s"].to_numpy(), reference["time_s"].to_numpy()):
         raise ValueError("the two runs were not sampled at the same times")
     end = float(reference["time_s"].iloc[-1])
-    horizon = predictability_horizon(reference, perturbed)
+    horizon, chaotic = predictability(reference, perturbed)
     peaks = {"lammps": wall_peak_until(lammps, end), "reference": wall_peak_until(reference, end)}
     within = {"lammps": wall_peak_until(lammps, horizon), "reference": wall_peak_until(reference, horizon)}
     difference = relative_difference(peaks["lammps"], peaks["reference"])
@@ -80,7 +88,7 @@ def compare(lammps: pd.DataFrame, reference: pd.DataFrame, perturbed: pd.DataFra
         "wall_peak_N": peaks,
         "wall_peak_relative_difference": difference,
         "predictability_horizon_s": horizon,
-        "chaotic": horizon < end,
+        "chaotic": chaotic,
         "wall_peak_within_horizon_N": within,
         "wall_peak_within_horizon_relative_difference": difference_within,
         "wall_peak_agrees": bool(difference_within < PEAK_TOLERANCE),

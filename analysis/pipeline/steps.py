@@ -363,16 +363,19 @@ def claims_timestep(scene_names, out, scenes_dir=paths.SCENES) -> list[dict]:
 
 
 def ensembles(results, scene_names, config_path, out_dir, scenes_dir=paths.SCENES) -> dict:
-    """The ensembles of the chaotic scenes (those whose comparison says chaotic) and of the
-    scenes of the claims that use them (analysis.studies.ensembles.study): ensembles.json and the
-    bands figure in out_dir."""
+    """The ensembles of the chaotic scenes (those whose reference and perturbed twin part
+    before the run's end, analysis.measure.compare.predictability: known before LAMMPS has
+    run) and of the scenes of the claims that use them (analysis.studies.ensembles.study):
+    ensembles.json and the bands figure in out_dir."""
+    from analysis.measure import compare
     from analysis.measure.results import Results
     from analysis.setup.schema import load_validated
     from analysis.studies.ensembles import figures, study
     config = load_validated(config_path, "ensembles.schema.json")
     runs = Results(results, scenes_dir)
-    comparisons = {n: runs.comparison(n) for n in scene_names}
-    chaotic = {n for n, c in comparisons.items() if c["chaotic"]}
+    horizons = {n: compare.predictability(runs.signals(n, "reference"), runs.signals(n, "perturbed"))
+                for n in scene_names}
+    chaotic = {n for n, (_, is_chaotic) in horizons.items() if is_chaotic}
     scenes = {n: runner.load_scene(paths.scene_file(n, scenes_dir)) for n in scene_names}
     study.check_cost(scenes, study.ensemble_scenes(chaotic, set(scenes))[0], config,
                          config_path)
@@ -380,7 +383,7 @@ def ensembles(results, scene_names, config_path, out_dir, scenes_dir=paths.SCENE
     out_dir = Path(out_dir)
     write_json(out_dir / paths.ENSEMBLES_RECORD, record)
     figures.ensemble_bands(bands, list(record["scenes"]),
-                           {n: comparisons[n]["predictability_horizon_s"] for n in chaotic},
+                           {n: horizons[n][0] for n in chaotic},
                            out_dir / paths.ENSEMBLES_FIGURE)
     return record
 

@@ -5,6 +5,7 @@ by the default target and the tiny design study by the target design in both eng
 rule's code inputs against the modules its step imported, a second run with nothing to do,
 and the plan after an edit."""
 
+import importlib.util
 import json
 from pathlib import Path
 from subprocess import CompletedProcess
@@ -18,6 +19,10 @@ from tests.helpers import snakemake
 from tests.integration.pipeline_run import STUDY, TINY, PipelineRun, workspace
 
 pytestmark = pytest.mark.pipeline
+
+_SPEC = importlib.util.spec_from_file_location("pipeline_benchmark", REPO / "benchmarks/pipeline.py")
+pipeline_benchmark = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(pipeline_benchmark)
 
 N_SCENES = len(list((REPO / "inputs/scenes").glob("*.yaml")))
 
@@ -163,6 +168,20 @@ def test_every_module_a_step_imported_is_among_its_rules_code_inputs(pipeline_ru
             assert not missing, f"rule {rule} lacks code inputs {missing}"
     assert {"reference_run", "lammps_run", "accuracy_scene", "accuracy", "report",
             "design_job", "design_rank", "design_ensemble", "design"} <= steps_seen
+
+
+@pytest.mark.slow
+@pytest.mark.lammps
+def test_every_job_leaves_its_benchmark_and_the_summary_counts_them_per_rule(pipeline_run):
+    results = pipeline_run.work / "results"
+    table = pipeline_benchmark.jobs(results)
+    ran = {row["rule"] for row in pipeline_run.summary} - {"all"}
+    assert ran <= set(table["rule"]), f"rules without a benchmark: {ran - set(table['rule'])}"
+    rules = pipeline_benchmark.per_rule(table)
+    assert rules.loc["lammps_run", "jobs"] == 1 and (table["wall_s"] > 0).all()
+    # the span, from the first job's start to the last one's end, holds the longest job
+    assert table["wall_s"].max() <= pipeline_benchmark.span_s(table)
+    assert "| lammps_run | 1 |" in pipeline_benchmark.markdown(rules, table)
 
 
 @pytest.mark.slow

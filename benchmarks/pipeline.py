@@ -1,0 +1,98 @@
+"""Benchmark: where the pipeline's time goes, per rule, from Snakemake's own measurements.
+
+Every rule of the pipeline has a `benchmark:` file (analysis.paths.benchmark,
+results/benchmarks/<rule>/<job>.tsv), which Snakemake writes when the job ends: its wall
+seconds, its CPU seconds and its peak resident memory. This prints, per rule, the jobs, their
+wall and CPU seconds (total and longest job) and the largest peak memory, and the pipeline's
+span: from the first job's start (a file's time less its wall seconds) to the last job's end.
+With --doc it also writes the table into the marked block of that Markdown file
+(docs/performance.md), so that the doc's figures are those of a run, not typed in.
+
+Run: .venv/bin/python benchmarks/pipeline.py [--results results] [--doc docs/performance.md]"""
+
+import argparse
+import re
+import sys
+from datetime import datetime
+from pathlib import Path
+
+import pandas as pd
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+
+from analysis import paths  # noqa: E402
+
+BEGIN, END = "<!-- pipeline-benchmark:begin -->", "<!-- pipeline-benchmark:end -->"
+
+
+def jobs(results: Path) -> pd.DataFrame:
+    """One row per job: rule, job, wall s, CPU s, peak RSS (MB), and its end (a timestamp)."""
+    rows = []
+    for tsv in sorted(paths.benchmarks_dir(results).glob("*/*.tsv")):
+        table = pd.read_csv(tsv, sep="\t")
+        if table.empty:
+            continue
+        last = table.iloc[-1]  # Snakemake appends one row per repeat: 1 here
+        rows.append({"rule": tsv.parent.name, "job": tsv.stem, "wall_s": float(last["s"]),
+                     "cpu_s": float(last["cpu_time"]), "max_rss_mb": float(last["max_rss"]),
+                     "end": tsv.stat().st_mtime})
+    if not rows:
+        sys.exit(f"error: {paths.benchmarks_dir(results)}: no benchmark files; fix: run the "
+                 "pipeline first (make reproduce)")
+    return pd.DataFrame(rows)
+
+
+def per_rule(table: pd.DataFrame) -> pd.DataFrame:
+    grouped = table.groupby("rule")
+    out = pd.DataFrame({"jobs": grouped.size(), "wall_s": grouped["wall_s"].sum(),
+                        "longest_s": grouped["wall_s"].max(), "cpu_s": grouped["cpu_s"].sum(),
+                        "max_rss_mb": grouped["max_rss_mb"].max()})
+    return out.sort_values("wall_s", ascending=False)
+
+
+def span_s(table: pd.DataFrame) -> float:
+    """From the first job's start to the last job's end (s)."""
+    return float(table["end"].max() - (table["end"] - table["wall_s"]).min())
+
+
+def markdown(rules: pd.DataFrame, table: pd.DataFrame) -> str:
+    lines = ["| rule | jobs | wall s (sum) | longest job s | CPU s (sum) | peak memory MB |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for rule, r in rules.iterrows():
+        lines.append(f"| {rule} | {r.jobs} | {r.wall_s:.1f} | {r.longest_s:.1f} | "
+                     f"{r.cpu_s:.1f} | {r.max_rss_mb:.0f} |")
+    total = rules.sum(numeric_only=True)
+    ended = datetime.fromtimestamp(table["end"].max()).strftime("%Y-%m-%d %H:%M")
+    lines.append(f"| all | {int(total.jobs)} | {total.wall_s:.1f} | | {total.cpu_s:.1f} | |")
+    lines.append("")
+    lines.append(f"The pipeline's span, first job's start to last job's end: "
+                 f"{span_s(table):.0f} s (run ending {ended}).")
+    return "\n".join(lines)
+
+
+def write_doc(doc: Path, block: str) -> None:
+    text = doc.read_text()
+    pattern = re.compile(rf"{re.escape(BEGIN)}.*?{re.escape(END)}", re.DOTALL)
+    if not pattern.search(text):
+        sys.exit(f"error: {doc}: no {BEGIN} ... {END} block; fix: add the two markers where "
+                 "the table goes")
+    doc.write_text(pattern.sub(lambda _: f"{BEGIN}\n{block}\n{END}", text))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--results", type=Path, default=REPO / "results")
+    parser.add_argument("--doc", type=Path, help="write the table into this Markdown file's "
+                        "marked block")
+    args = parser.parse_args()
+    table = jobs(args.results)
+    block = markdown(per_rule(table), table)
+    print(block)
+    if args.doc:
+        write_doc(args.doc, block)
+        print(f"wrote the table into {args.doc}")
+
+
+if __name__ == "__main__":
+    main()
