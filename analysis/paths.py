@@ -79,6 +79,7 @@ def check_inputs() -> None:
 
 # Files of a LAMMPS work folder.
 LAMMPS_INPUT, LAMMPS_DATA, LAMMPS_LOG = "in.lammps", "chain.data", "log.lammps"
+LAMMPS_PROGRESS = "progress.lammps"  # the step, a line at a time, while LAMMPS runs
 ATOMS_DUMP, CONTACTS_DUMP = "atoms.dump", "contacts.dump"
 
 

@@ -3,7 +3,9 @@
 Prints, in one run:
 1. the 33-body paper chain (double container, magnet; its own 2 ms run): reference and
    LAMMPS time per step and their ratio, with and without output (LAMMPS' dumps every 50
-   steps; the reference's samples), and the dumps' share of LAMMPS' loop;
+   steps; the reference's samples), the dumps' share of LAMMPS' loop, and the share of
+   LAMMPS' own extras (render.EXTRAS: the wall force's running maximum, the thermo's energy
+   rows, the progress file) in its step without dumps, by LAMMPS' timing breakdown;
 2. cost against chain length, N = 32 ... 100 000 beads of the uniform steel chain, in the
    reference and in LAMMPS on 1 and 2 MPI ranks, without output: time per step and per
    body-step, set-up time, peak memory;
@@ -31,6 +33,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from analysis import paths  # noqa: E402
 from analysis.engines import scaling  # noqa: E402
+from analysis.engines.lammps import render  # noqa: E402
 from analysis.files import atomic_write  # noqa: E402
 from analysis.setup import scenes  # noqa: E402
 
@@ -55,10 +58,19 @@ def best(measure, repeats: int):
 
 
 def lammps(scene, repeats: int, **kw):
-    def once():
-        with tempfile.TemporaryDirectory() as workdir:
-            return scaling.measure_lammps(scene, workdir, **kw)
-    return best(once, repeats)
+    return best(lambda: _lammps_once(scene, **kw), repeats)
+
+
+def _lammps_once(scene, **kw):
+    with tempfile.TemporaryDirectory() as workdir:
+        return scaling.measure_lammps(scene, workdir, **kw)
+
+
+def interleaved(scene, repeats: int, variants: list[dict]) -> list:
+    """The fastest of repeats LAMMPS runs of each variant (measure_lammps keywords), the
+    variants taking turns, so that a busy spell of the machine falls on all of them."""
+    runs = [[_lammps_once(scene, **kw) for kw in variants] for _ in range(repeats)]
+    return [min(column, key=lambda c: c.loop_s) for column in zip(*runs)]
 
 
 def paper_chain(repeats: int, rows: list) -> None:
@@ -70,14 +82,14 @@ def paper_chain(repeats: int, rows: list) -> None:
     ref = best(lambda: scaling.measure_reference(scene), repeats)
     ref_bare = best(lambda: scaling.measure_reference(quiet), repeats)
     lmp = lammps(scene, repeats)
-    lmp_bare = lammps(scene, repeats, dumps=False)
-    for section, cost in (("paper", ref), ("paper", ref_bare), ("paper", lmp),
-                          ("paper", lmp_bare)):
-        rows.append({"section": section, **cost.row()})
+    lmp_bare, plain = interleaved(scene, repeats, [{"dumps": False},
+                                                   {"dumps": False, "extras": ()}])
+    for cost in (ref, ref_bare, lmp, lmp_bare, plain):
+        rows.append({"section": "paper", **cost.row()})
     print(f"1. Paper chain ({PAPER_SCENE}, {ref.n_bodies} bodies, {ref.steps} steps)")
     print(f"   {'':34s}{'reference':>12s}{'LAMMPS':>12s}{'ratio':>8s}")
     for label, r, m in ((f"output every {every} steps", ref, lmp),
-                        ("no output (first/last only)", ref_bare, lmp_bare)):
+                        ("no dumps (first/last samples)", ref_bare, lmp_bare)):
         print(f"   {label:34s}{r.s_per_step * 1e9:9.1f} ns{m.s_per_step * 1e6:9.2f} us"
               f"{m.s_per_step / r.s_per_step:7.0f}x")
     share = (lmp.loop_s - lmp_bare.loop_s) / lmp.loop_s
@@ -87,6 +99,25 @@ def paper_chain(repeats: int, rows: list) -> None:
           f"{ref.setup_s * 1e3:.1f} ms")
     print(f"   LAMMPS loop with dumps: Pair {lmp.pair_s / lmp.loop_s:.0%}, Modify (fixes) "
           f"{lmp.modify_s / lmp.loop_s:.0%}, Output {lmp.output_s / lmp.loop_s:.0%}")
+    print_extras(lmp_bare, plain, ref_bare)
+
+
+def print_extras(full, plain, ref) -> None:
+    """LAMMPS' step without dumps, with and without its own extras, part by part (its timing
+    breakdown), beside the reference's step on the same chain."""
+    us = 1e6 / full.steps
+    print(f"   LAMMPS' own extras ({', '.join(render.EXTRAS)}; no dumps), us per step:")
+    print(f"   {'':22s}{'loop':>7s}{'Pair':>7s}{'Modify':>7s}{'Output':>7s}{'other':>7s}"
+          f"   (reference {ref.s_per_step * 1e9:.1f} ns per step)")
+    for label, c in (("without them", plain), ("with them", full)):
+        rest = c.loop_s - c.pair_s - c.modify_s - c.output_s
+        print(f"   {label:22s}" + "".join(f"{t * us:7.2f}" for t in (
+            c.loop_s, c.pair_s, c.modify_s, c.output_s, rest)))
+    extra = full.loop_s - plain.loop_s
+    print(f"   the extras: {extra * us:+.2f} us per step, {extra / full.loop_s:.0%} of the step "
+          f"with them (Modify: the running maximum and the progress file, "
+          f"{(full.modify_s - plain.modify_s) * us:+.2f} us; Output: the energy rows, "
+          f"{(full.output_s - plain.output_s) * us:+.2f} us)")
 
 
 def against_size(sizes, repeats: int, rows: list) -> dict:

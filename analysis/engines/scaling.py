@@ -82,6 +82,7 @@ class Cost:
     lammps_bytes: float  # LAMMPS' own 'Per MPI rank memory allocation' (max) times ranks
     dump_bytes: int      # LAMMPS: bytes of the per-atom and per-contact dumps
     parse_s: float = 0.0  # LAMMPS: reading the dumps into a Trajectory (0 if not parsed)
+    extras: str = ""      # LAMMPS: its own extras in the run (render.EXTRAS), joined by '+'
 
     @property
     def s_per_step(self) -> float:
@@ -203,17 +204,19 @@ def log_memory(log_text: str) -> float:
 
 
 def measure_lammps(scene: Scene, workdir, ranks: int = 1, dumps: bool = True,
-                   parse: bool = False) -> Cost:
+                   parse: bool = False, extras=None) -> Cost:
     """Render and run the scene in LAMMPS in workdir on ranks MPI ranks (dumps=False: no
-    dumps, a timing run only); parse=True also reads the dumps into a Trajectory and times it."""
+    dumps, a timing run only), with LAMMPS' own extras (render.EXTRAS, all if None; fewer:
+    a timing run only); parse=True also reads the dumps into a Trajectory and times it."""
     from analysis.engines.lammps import dumps as reader
     from analysis.engines.lammps import installation, render, run
     from analysis.model import chain
     workdir = Path(workdir)
     syntax = installation.current().syntax  # its lmp -h (once per process) is not timed
+    extras = render.EXTRAS if extras is None else tuple(extras)
     start = time.perf_counter()
     model = chain.build(scene)
-    render.render(model, workdir, dumps=dumps, syntax=syntax)
+    render.render(model, workdir, dumps=dumps, syntax=syntax, extras=extras)
     render_s = time.perf_counter() - start
     watch = _PeakTree()
     watch.start()
@@ -239,4 +242,5 @@ def measure_lammps(scene: Scene, workdir, ranks: int = 1, dumps: bool = True,
                 modify_s=timing.get("Modify", 0.0), comm_s=timing.get("Comm", 0.0),
                 peak_rss=float(peak),
                 base_rss=0.0, lammps_bytes=log_memory(log) * ranks,
-                dump_bytes=sum(p.stat().st_size for p in dump_files), parse_s=parse_s)
+                dump_bytes=sum(p.stat().st_size for p in dump_files), parse_s=parse_s,
+                extras="+".join(extras))

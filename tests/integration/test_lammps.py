@@ -6,7 +6,7 @@ import pytest
 
 from analysis import paths
 from analysis.engines import reference
-from analysis.engines.lammps import dumps, render, run
+from analysis.engines.lammps import dumps, last_step, render, run
 from analysis.errors import EngineError
 from analysis.measure import observables
 from analysis.runner import run_engine
@@ -79,7 +79,7 @@ def test_lammps_agrees_with_reference_on_a_small_chain(make_model, tmp_path):
 
 @pytest.mark.lammps
 def test_lammps_wall_force_max_over_every_step_agrees_with_reference(make_model, tmp_path):
-    """LAMMPS tracks the largest wall force over every step inside its run (fix vector in
+    """LAMMPS tracks the largest wall force over every step inside its run (fix ave/histo in
     templates/effects/wall.lmp.j2), as the reference does in its loop."""
     model = make_model(**WALL_SCENE)
     ref = reference.simulate(model)
@@ -95,6 +95,20 @@ def test_lammps_wall_force_max_over_every_step_agrees_with_reference(make_model,
 
 
 @pytest.mark.lammps
+def test_lammps_wall_force_max_is_the_largest_of_every_step(make_model, tmp_path):
+    """The running maximum in the log (fix ave/histo, and its step from fix vector's history)
+    is the largest wall force of a dump of every step, and its step the first that reaches it:
+    exactly, since both print the same LAMMPS doubles at 17 digits."""
+    dt = 1.0e-7  # ~150 steps per contact time: coarse, but only the bookkeeping is tested
+    model = make_model(**{**WALL_SCENE, "run": {"duration": 3.0e-4, "timestep": dt,
+                                                 "output_interval": dt}})
+    lmp = run_engine(model, "lammps", tmp_path)
+    assert lmp.wall_force_N.max() > 2.38 + 1.0  # the pulse has reached the wall
+    assert lmp.wall_force_max_N == lmp.wall_force_N.max()
+    assert lmp.wall_force_max_time_s == lmp.time_s[np.argmax(lmp.wall_force_N)]
+
+
+@pytest.mark.lammps
 def test_lammps_log_shows_energy_conserved(make_model, tmp_path):
     """log.lammps' thermo (templates/chain.lmp.j2) gives the kinetic, elastic and body-force
     energies and their sum: the sum stays constant, and each term is what the signals
@@ -105,7 +119,10 @@ def test_lammps_log_shows_energy_conserved(make_model, tmp_path):
     table = dumps.thermo(tmp_path / paths.LAMMPS_LOG)
     assert list(table.columns) == ["step", "time", "c_kinetic", "v_elastic", "v_potential",
                                    "v_total", "v_largest_contact"]
-    assert len(table) == render.THERMO_LINES + 1  # steps 0, 1 %, ..., 100 % of the run
+    assert len(table) == render.ENERGY_LINES + 1  # steps 0, 10 %, ..., 100 % of the run
+    progress = (tmp_path / paths.LAMMPS_PROGRESS).read_text()  # what the progress bar follows
+    assert last_step(progress) == model.scene.run.steps
+    assert len(progress.splitlines()) == 1 + render.PROGRESS_LINES + 1  # title, 0, 1 %, ..., 100 %
     signals = observables.signals(model, lmp).set_index(lmp.time_s.round(12))
     at = signals.loc[(table["step"] * model.scene.run.timestep).round(12)]
     energy = observables.summary(model, lmp, signals.reset_index(drop=True))["striker_energy_J"]

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from analysis import paths
-from analysis.engines.lammps import dumps, render, run
+from analysis.engines.lammps import dumps, last_step, render, run
 from analysis.errors import EngineError
 from analysis.model import chain, hertz
 from analysis.paths import REPO
@@ -108,7 +108,37 @@ def test_thermo_leaves_the_elastic_energy_out_past_its_contact_limit():
     long = render.thermo_context(chain.build(
         scaling.uniform_chain(render.ELASTIC_MAX_CONTACTS + 1, steps=100_000)))
     assert long["elastic"] == "" and long["elastic_chunks"] == []
-    assert long["total"] == "c_kinetic+v_potential" and long["every"] == 1000
+    assert long["total"] == "c_kinetic+v_potential"
+    assert long["every"] == 100_000 // render.ENERGY_LINES
+    assert long["progress_every"] == 100_000 // render.PROGRESS_LINES
+
+
+def test_timing_runs_leave_out_the_extras_they_are_not_given(make_model, tmp_path):
+    """render.EXTRAS one at a time: the wall's running maximum, the thermo's energy rows
+    through the run (else at the first and the last step), the progress file."""
+    model = make_model(wall={"material": "steel316"}, run={"duration": 1e-4, "timestep": 1e-8,
+                                                          "output_interval": 1e-6})
+    steps = model.scene.run.steps
+    marks = {"wall_max": "fix             wall_peak ",
+             "energy": f"thermo          {steps // render.ENERGY_LINES}\n",
+             "progress": f"fix             progress all print {steps // render.PROGRESS_LINES} "}
+    for extras in [(), *[(e,) for e in render.EXTRAS], render.EXTRAS]:
+        render.render(model, tmp_path, dumps=False, extras=extras)
+        text = (tmp_path / paths.LAMMPS_INPUT).read_text()
+        for extra, mark in marks.items():
+            assert (mark in text) == (extra in extras), (extras, extra)
+        assert ("wall_max_print" in text) == ("wall_max" in extras)
+        assert (f"thermo          {steps}\n" in text) == ("energy" not in extras)
+    with pytest.raises(ValueError, match="unknown LAMMPS extras"):
+        render.context(model, extras=("dumps",))
+
+
+def test_progress_file_gives_its_last_complete_step():
+    """run.run follows the progress file while lmp writes it: a title, then a step a line;
+    a line still being written is not read."""
+    assert last_step("") is None and last_step("# step (of 400)\n") is None
+    assert last_step("# step (of 400)\n0\n100\n") == 100
+    assert last_step("# step (of 400)\n0\n100\n20") == 100  # '200' half written
 
 
 def test_missing_wall_maximum_is_a_clear_error(tmp_path):

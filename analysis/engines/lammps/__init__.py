@@ -29,3 +29,12 @@ def thermo_rows(log_text: str) -> tuple[list[str], list[list[float]]]:
             except ValueError:
                 pass
     return names, rows
+
+
+def last_step(progress_text: str) -> int | None:
+    """The last step in the progress file (templates/chain.lmp.j2: a title, then the step a
+    line) of a run still being written, from its complete lines; None before the first."""
+    for line in reversed(progress_text[:progress_text.rfind("\n") + 1].splitlines()):
+        if line.strip().isdigit():
+            return int(line)
+    return None

@@ -28,14 +28,22 @@ from analysis.model.chain import ChainModel
 SKIN = 0.1     # neighbour skin, in diameters
 BIN = 1.0 + SKIN  # bin size, in diameters: the neighbour cutoff (contact distance + skin)
 
-# The thermo output: about THERMO_LINES lines per run (a progress bar follows them), at
-# least THERMO_MIN_STEPS apart, each with the elastic energy of every contact: an
-# equal-style sum LAMMPS re-parses at each line, ~5 us per contact (50 ms a line at 10 000
-# contacts, as much as ~60 steps of that chain), so it is left out past ELASTIC_MAX_CONTACTS.
-THERMO_LINES = 100
+# The thermo output: about ENERGY_LINES rows per run after the first, at least
+# THERMO_MIN_STEPS apart, each with the elastic energy of every contact: an equal-style sum
+# LAMMPS re-parses at each row (twice: v_total holds it too), ~25 000 instructions per
+# contact and parse (measured: 1.7 million a row for the paper chains' 33 contacts and wall,
+# as many as ~80 of their steps), left out past ELASTIC_MAX_CONTACTS. The progress bar follows a file with the step, about
+# PROGRESS_LINES lines per run (one short formula each).
+ENERGY_LINES = 10
+PROGRESS_LINES = 100
 THERMO_MIN_STEPS = 100
 ELASTIC_TERMS_PER_VARIABLE = 200  # terms of the sum per variable (short formulas)
 ELASTIC_MAX_CONTACTS = 1000
+# LAMMPS' own extras beside the integration (templates/chain.lmp.j2): the wall force's running
+# maximum, the thermo's energy rows through the run, the progress file. A run has them all; a
+# timing run may leave some out (benchmarks/scale.py measures what they cost), and without
+# "wall_max" it cannot be parsed into a Trajectory.
+EXTRAS = ("wall_max", "energy", "progress")
 
 
 def atom_id(body: int) -> int:
@@ -151,12 +159,20 @@ def _hertz_energy(stiffness: float, overlap: str) -> str:
     return f"{templating.full(0.4 * stiffness * 2.0 ** -2.5)}*(abs({overlap})+({overlap}))^2.5"
 
 
-def thermo_context(model: ChainModel, lines: int = THERMO_LINES) -> dict:
-    """The thermo output's formulas: every (steps/lines), the kinetic energy, the
-    elastic energy of the contacts and the wall (pair granular reports none: a sum over the
-    contacts, in chunks of ELASTIC_TERMS_PER_VARIABLE terms, or [] past ELASTIC_MAX_CONTACTS),
-    the potential of the body forces (their fixes' scalars, less their value at the initial
-    positions, so it starts at 0 like the signals' energy_potential_J) and the total."""
+def _every(steps: int, lines: int) -> int:
+    """Steps between output lines: about lines lines after the first, at least
+    THERMO_MIN_STEPS apart (or at the last step of a shorter run)."""
+    return max(steps // lines, min(THERMO_MIN_STEPS, steps), 1)
+
+
+def thermo_context(model: ChainModel, lines: int = ENERGY_LINES,
+                   progress_lines: int = PROGRESS_LINES) -> dict:
+    """The thermo output's formulas: every (steps, for about lines rows), the kinetic energy,
+    the elastic energy of the contacts and the wall (pair granular reports none: a sum over
+    the contacts, in chunks of ELASTIC_TERMS_PER_VARIABLE terms, or [] past
+    ELASTIC_MAX_CONTACTS), the potential of the body forces (their fixes' scalars, less their
+    value at the initial positions, so it starts at 0 like the signals' energy_potential_J) and
+    the total; progress_every, the steps between progress lines (0 for progress_lines=0: none)."""
     r, z = model.radius, model.position
     terms = []
     if model.n_bodies - 1 <= ELASTIC_MAX_CONTACTS:
@@ -175,18 +191,24 @@ def thermo_context(model: ChainModel, lines: int = THERMO_LINES) -> dict:
     potential = "+".join(f"f_{f}" for f in fixes) + f"-({templating.full(offset)})" if fixes else "0.0"
     elastic = "+".join(f"v_elastic_{i}" for i in range(1, len(chunks) + 1))
     steps = model.scene.run.steps
-    every = max(steps // lines, min(THERMO_MIN_STEPS, steps), 1)
-    return {"every": every, "elastic_chunks": chunks,
+    return {"every": _every(steps, lines),
+            "progress_every": _every(steps, progress_lines) if progress_lines else 0,
+            "elastic_chunks": chunks,
             "elastic": elastic, "potential": potential,
             "total": "c_kinetic+v_potential" + ("+v_elastic" if elastic else ""),
             "contacts": model.n_bodies - 1, "max_contacts": ELASTIC_MAX_CONTACTS}
 
 
-def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None) -> dict:
+def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None,
+            extras=EXTRAS) -> dict:
     """Everything chain.lmp.j2 and chain.data.j2 need, from the model and the syntax of the
     LAMMPS that will run it (installation.syntax: its version-dependent keywords; None: the
-    newest, the wheel's). dumps=False leaves the per-atom and per-contact dumps out (for
-    timing LAMMPS without its output: such a run cannot be parsed into a Trajectory)."""
+    newest, the wheel's). dumps=False leaves the per-atom and per-contact dumps out, extras
+    (a subset of EXTRAS) says which of LAMMPS' own extras the input has (for timing LAMMPS
+    without them: such runs cannot be parsed into a Trajectory)."""
+    unknown = set(extras) - set(EXTRAS)
+    if unknown:
+        raise ValueError(f"unknown LAMMPS extras {sorted(unknown)}; known: {EXTRAS}")
     scene = model.scene
     body_type, types, pairs = _types_context(model)
     names = ["striker"] + [f"bead {b}" for b in range(1, model.n_bodies)]
@@ -211,9 +233,12 @@ def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None) -
         "damping": _damping_context(model),
         "wall_fix": WALL_FIX if model.wall is not None else "",
         "wall_max_tag": WALL_MAX_TAG,
-        # a timing run (no dumps) prints its thermo at the start and the end only
-        "dumps": dumps, "thermo": thermo_context(model, THERMO_LINES if dumps else 1),
+        # without its energy rows, the thermo prints at the first and the last step only
+        "dumps": dumps, "extras": tuple(extras),
+        "thermo": thermo_context(model, ENERGY_LINES if "energy" in extras else 1,
+                                 PROGRESS_LINES if "progress" in extras else 0),
         "atoms_dump": paths.ATOMS_DUMP, "contacts_dump": paths.CONTACTS_DUMP,
+        "progress_file": paths.LAMMPS_PROGRESS,
         "box": {"xlo": -width, "xhi": width, "ylo": -width, "yhi": width,
                 "zlo": min(0.0, model.position.min()) - width,
                 "zhi": model.position.max() + 10.0 * width},
@@ -221,12 +246,12 @@ def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None) -
     }
 
 
-def render(model: ChainModel, workdir: Path, dumps: bool = True, syntax: dict | None = None
-           ) -> Path:
+def render(model: ChainModel, workdir: Path, dumps: bool = True, syntax: dict | None = None,
+           extras=EXTRAS) -> Path:
     """Write the input and data files for the model into workdir, in the syntax of the LAMMPS
     that will run them (context); return the input's path."""
     workdir = Path(workdir)
-    ctx = context(model, dumps, syntax)
+    ctx = context(model, dumps, syntax, extras)
     write_text(workdir / paths.LAMMPS_DATA, templating.render("chain.data.j2", ctx))
     write_text(workdir / paths.LAMMPS_INPUT, templating.render("chain.lmp.j2", ctx))
     return workdir / paths.LAMMPS_INPUT

@@ -19,7 +19,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from analysis import paths
-from analysis.engines.lammps import installation, thermo_rows
+from analysis.engines.lammps import installation, last_step
 from analysis.errors import EngineError
 
 
@@ -95,15 +95,16 @@ def _dies_with(driver: int) -> Callable[[], None] | None:
     return preexec
 
 
-FOLLOW_S = 0.5  # how often a running lmp's log is read for its progress
+FOLLOW_S = 0.5  # how often a running lmp's progress file is read
 
 
 def run(workdir: Path, ranks: int = 1, on_step: Callable[[int], None] | None = None) -> None:
     """Run lmp on the work folder's input on ranks MPI ranks; a failure raises EngineError
-    with LAMMPS' ERROR line. on_step(step) is called every FOLLOW_S with the last step of
-    its thermo output so far (its log is flushed at each thermo line)."""
+    with LAMMPS' ERROR line. on_step(step) is called every FOLLOW_S with the last step in its
+    progress file so far (flushed at each line)."""
     workdir = Path(workdir)
-    log_path = workdir / paths.LAMMPS_LOG
+    log_path, progress_path = workdir / paths.LAMMPS_LOG, workdir / paths.LAMMPS_PROGRESS
+    progress_path.unlink(missing_ok=True)  # a previous run's, until lmp opens its own
     choice = installation.chosen()
     cmd = command(ranks, choice)
     env = choice.env
@@ -123,9 +124,9 @@ def run(workdir: Path, ranks: int = 1, on_step: Callable[[int], None] | None = N
                 _, stderr = proc.communicate(timeout=FOLLOW_S if on_step else None)
                 break
             except subprocess.TimeoutExpired:
-                rows = thermo_rows(log_path.read_text() if log_path.exists() else "")[1]
-                if rows:
-                    on_step(int(rows[-1][0]))
+                step = last_step(progress_path.read_text() if progress_path.exists() else "")
+                if step is not None:
+                    on_step(step)
     except BaseException:
         _end(proc)
         raise
