@@ -185,7 +185,7 @@ def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = Fal
     is written if it cannot run the inputs; rendered in its version's syntax); the finished
     run checked by health. The dumps
     are deleted once read unless keep_dumps (the trajectory holds every number they do).
-    Progress bars on a terminal (lmp's steps from its thermo output, then the dumps' frames),
+    Progress bars on a terminal (lmp's steps from its progress file, then the dumps' frames),
     and a line on stderr for each part."""
     import time
 

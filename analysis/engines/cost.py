@@ -43,7 +43,7 @@ LAMMPS_SETUP_S = 0.2
 LAMMPS_SETUP_NS_PER_BODY = 20_000.0
 LAMMPS_BASE_BYTES = 50e6
 LAMMPS_BYTES_PER_BODY = 1000.0
-LAMMPS_BYTES_PER_STEP = 16.0           # the wall force and a step counter, every step
+LAMMPS_BYTES_PER_STEP = 8.0            # the running maximum of the wall force, every step
 LAMMPS_BYTES_PER_SAMPLED_VALUE = 200.0  # reading the dumps
 BYTES_PER_VALUE = 8 * 4                 # each sampled float64, held ~4 times (arrays, tables, CSV)
 # Written: the upper ends of the measurements above, so that the output is not underestimated

@@ -4,7 +4,9 @@ chains and the log parsers: tests/unit/test_scaling.py)."""
 
 import pytest
 
+from analysis import paths
 from analysis.engines import cost, scaling
+from analysis.engines.lammps import WALL_MAX_TAG
 
 
 @pytest.mark.lammps
@@ -23,6 +25,21 @@ def test_lammps_long_chain_fits_and_estimates_hold(tmp_path):
     # 2-core machine can slow one run by another 2x.
     took = measured.loop_s + measured.setup_s + measured.render_s + measured.parse_s
     assert took / 4 < cost.seconds(scene, "lammps") < took * 4
+
+
+@pytest.mark.lammps
+def test_lammps_measured_with_and_without_its_extras(tmp_path):
+    """benchmarks/scale.py's extras share: a timing run without LAMMPS' own extras has no
+    running maximum and no progress file; with them (the default) it has both."""
+    scene = scaling.uniform_chain(32, steps=1000)
+    full = scaling.measure_lammps(scene, tmp_path / "full", dumps=False)
+    assert full.extras == "wall_max+energy+progress"
+    assert (tmp_path / "full" / paths.LAMMPS_PROGRESS).is_file()
+    assert WALL_MAX_TAG in (tmp_path / "full" / paths.LAMMPS_LOG).read_text()
+    plain = scaling.measure_lammps(scene, tmp_path / "plain", dumps=False, extras=())
+    assert plain.extras == "" and plain.steps == full.steps
+    assert not (tmp_path / "plain" / paths.LAMMPS_PROGRESS).exists()
+    assert WALL_MAX_TAG not in (tmp_path / "plain" / paths.LAMMPS_LOG).read_text()
 
 
 @pytest.mark.slow

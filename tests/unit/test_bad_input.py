@@ -273,7 +273,8 @@ INTERNAL_RAISES = {("analysis/__init__.py", "AttributeError"),
                    ("analysis/pipeline/dependencies.py", "KeyError"),
                    ("analysis/setup/schema.py", "DuplicateKey"),
                    ("analysis/measure/compare.py", "ValueError"),
-                   ("analysis/engines/batch.py", "ValueError")}
+                   ("analysis/engines/batch.py", "ValueError"),
+                   ("analysis/engines/lammps/render.py", "ValueError")}  # extras it does not know
 # argparse.ArgumentTypeError: argparse hands it to cli._Parser.error, which prints one line
 # (test_cli.test_new_run_options_refuse_misuse_in_one_line checks --timestep banana).
 USER_FACING = {"InputError", "EngineError", "RunError", "KeyboardInterrupt",
