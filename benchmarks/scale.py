@@ -7,8 +7,8 @@ Prints, in one run:
    LAMMPS' own extras (render.EXTRAS: the wall force's running maximum, the thermo's energy
    rows, the progress file) in its step without dumps, by LAMMPS' timing breakdown;
 2. cost against chain length, N = 32 ... 100 000 beads of the uniform steel chain, in the
-   reference and in LAMMPS on 1 and 2 MPI ranks, without output: time per step and per
-   body-step, set-up time, peak memory;
+   reference and in LAMMPS on 1 and 2 MPI ranks, without output (but LAMMPS' own extras):
+   time per step and per body-step, set-up time, peak memory;
 3. what dumping costs per output interval in LAMMPS: loop time and bytes per dump frame,
    and the time to read a frame back into a Trajectory.
 Step counts shrink as N grows (each run's loop is about a second); the whole benchmark
@@ -66,11 +66,18 @@ def _lammps_once(scene, **kw):
         return scaling.measure_lammps(scene, workdir, **kw)
 
 
+PARTS = ("pair_s", "modify_s", "output_s", "comm_s")  # LAMMPS' timing breakdown in a Cost
+
+
 def interleaved(scene, repeats: int, variants: list[dict]) -> list:
-    """The fastest of repeats LAMMPS runs of each variant (measure_lammps keywords), the
-    variants taking turns, so that a busy spell of the machine falls on all of them."""
+    """Each variant's (measure_lammps keywords) fastest of repeats LAMMPS runs, the variants
+    taking turns so that a busy spell of the machine falls on all of them; each part of the
+    loop (PARTS) is its fastest over the runs too (noise only ever adds time, and it may
+    fall on another part in each run)."""
     runs = [[_lammps_once(scene, **kw) for kw in variants] for _ in range(repeats)]
-    return [min(column, key=lambda c: c.loop_s) for column in zip(*runs)]
+    return [replace(min(column, key=lambda c: c.loop_s),
+                    **{part: min(getattr(c, part) for c in column) for part in PARTS})
+            for column in zip(*runs, strict=True)]
 
 
 def paper_chain(repeats: int, rows: list) -> None:
@@ -99,14 +106,15 @@ def paper_chain(repeats: int, rows: list) -> None:
           f"{ref.setup_s * 1e3:.1f} ms")
     print(f"   LAMMPS loop with dumps: Pair {lmp.pair_s / lmp.loop_s:.0%}, Modify (fixes) "
           f"{lmp.modify_s / lmp.loop_s:.0%}, Output {lmp.output_s / lmp.loop_s:.0%}")
-    print_extras(lmp_bare, plain, ref_bare)
+    print_extras(lmp_bare, plain, ref_bare, repeats)
 
 
-def print_extras(full, plain, ref) -> None:
+def print_extras(full, plain, ref, repeats: int) -> None:
     """LAMMPS' step without dumps, with and without its own extras, part by part (its timing
     breakdown), beside the reference's step on the same chain."""
     us = 1e6 / full.steps
-    print(f"   LAMMPS' own extras ({', '.join(render.EXTRAS)}; no dumps), us per step:")
+    print(f"   LAMMPS' own extras ({', '.join(render.EXTRAS)}; no dumps), us per step, each "
+          f"part the fastest of {repeats} runs taking turns:")
     print(f"   {'':22s}{'loop':>7s}{'Pair':>7s}{'Modify':>7s}{'Output':>7s}{'other':>7s}"
           f"   (reference {ref.s_per_step * 1e9:.1f} ns per step)")
     for label, c in (("without them", plain), ("with them", full)):
@@ -121,8 +129,8 @@ def print_extras(full, plain, ref) -> None:
 
 
 def against_size(sizes, repeats: int, rows: list) -> dict:
-    print("\n2. Cost against chain length (uniform steel chain, no output; peak = resident "
-          "memory)")
+    print("\n2. Cost against chain length (uniform steel chain, no output but LAMMPS' extras; "
+          "peak = resident memory)")
     print(f"   {'N':>7s} | {'reference':^33s} | {'LAMMPS, 1 rank':^40s} | "
           f"{'LAMMPS, 2 ranks':^26s}")
     print(f"   {'beads':>7s} | {'ns/step':>9s}{'ns/body':>8s}{'set-up':>8s}{'peak':>8s} | "
@@ -162,7 +170,9 @@ def dump_cost(sizes, repeats: int, bare: dict, rows: list) -> None:
     for n in sizes:
         steps = bare[n].steps
         every = steps // 10
-        cost = lammps(scaling.uniform_chain(n, steps, output_every=every), repeats, parse=True)
+        # without the thermo's energy rows, which LAMMPS also counts as Output
+        cost = lammps(scaling.uniform_chain(n, steps, output_every=every), repeats, parse=True,
+                      extras=[e for e in render.EXTRAS if e != "energy"])
         rows.append({"section": "dumps", **cost.row()})
         frames = cost.outputs   # step 0 (written in the set-up) included
         write = cost.output_s / (frames - 1)  # LAMMPS' own Output time, frames in the loop
@@ -171,7 +181,8 @@ def dump_cost(sizes, repeats: int, bare: dict, rows: list) -> None:
               f"{cost.output_s / cost.loop_s:7.0%} {size:12.3g} {size / cost.n_bodies:8.0f}B "
               f"{read * 1e3:9.2f}ms {read / cost.n_bodies * 1e6:7.2f}us")
     print("   (write: LAMMPS' own 'Output' time per frame (both dumps, the per-contact compute "
-          "included); of loop: at this interval; read: dumps.parse, MDAnalysis and pandas)")
+          "included; run without the energy rows of the thermo, also Output); of loop: at this "
+          "interval; read: dumps.parse, MDAnalysis and pandas)")
 
 
 def main(argv=None) -> None:

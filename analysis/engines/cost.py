@@ -7,11 +7,14 @@ The figures are measured on this project's 2-core machine by benchmarks/scale.py
   the arrays leave the cache); ~1 kB per body for the model and its build.
 - LAMMPS: 2.7-3.2 us per step on 33 bodies, 70-110 ns per body and step from 1000 to
   100 000 beads (pair granular ~60 %, the fixes ~20 %), modelled as 1 us + 80 ns per body;
+  its own extras (render.EXTRAS: the wall force's running maximum, the energy rows, the
+  progress file) are 6-9 % of a 33-body step (measured in instructions; 5-8 % in Loop
+  time), where they were 20-32 % before they were made cheap (docs/performance.md);
   each dump frame ~3-4 us per body to write and ~6-7 us per body to read back
   (dumps.parse); set-up ~0.2 s plus ~20 us per body (rendering the data file, read_data,
   neighbour lists). Two MPI ranks gave 0.3-1.5x the speed of one on this shared machine;
   the estimates assume one. Memory: ~50 MB for the process (the wheel's Python launcher
-  and lmp), ~1 kB per atom, 16 bytes per step for the wall's running maximum (fix vector),
+  and lmp), ~1 kB per atom, 8 bytes per step for the wall's running maximum (fix vector),
   and ~200 bytes per sampled value while the dumps are read (pandas and MDAnalysis
   tables). One atom type per contact law keeps LAMMPS' per-type-pair tables at a few
   types whatever the length (one type per body made them grow as N^2: 4.5 GB at 10 000

@@ -32,8 +32,8 @@ BIN = 1.0 + SKIN  # bin size, in diameters: the neighbour cutoff (contact distan
 # THERMO_MIN_STEPS apart, each with the elastic energy of every contact: an equal-style sum
 # LAMMPS re-parses at each row (twice: v_total holds it too), ~25 000 instructions per
 # contact and parse (measured: 1.7 million a row for the paper chains' 33 contacts and wall,
-# as many as ~80 of their steps), left out past ELASTIC_MAX_CONTACTS. The progress bar follows a file with the step, about
-# PROGRESS_LINES lines per run (one short formula each).
+# as many as ~80 of their steps), left out past ELASTIC_MAX_CONTACTS. The progress bar
+# follows a file with the step, about PROGRESS_LINES lines per run (one short formula each).
 ENERGY_LINES = 10
 PROGRESS_LINES = 100
 THERMO_MIN_STEPS = 100
