@@ -179,11 +179,13 @@ def reference_signals(model, check: bool = True, integrator: str = "verlet"):
     return traj, pd.concat(pieces, ignore_index=True), max(overlaps)
 
 
-def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = False):
+def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = False,
+                      series=None):
     """Render, run and parse LAMMPS in workdir, in the LAMMPS chosen for this process
     (analysis.engines.lammps.installation: refused in one line, InputError, before anything
     is written if it cannot run the inputs; rendered in its version's syntax); the finished
-    run checked by health. The dumps
+    run checked by health (a slim run, of series (analysis.engines.lammps.Series): on what it
+    wrote and its thermo's energy, health.check_written). The dumps
     are deleted once read unless keep_dumps (the trajectory holds every number they do).
     Progress bars on a terminal (lmp's steps from its thermo output, then the dumps' frames),
     and a line on stderr for each part."""
@@ -193,18 +195,20 @@ def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = Fal
     from analysis.engines.lammps import dumps, render, run
     from analysis.measure import health
     steps = model.scene.run.steps
-    render.render(model, workdir, syntax=lammps_installation().syntax)
+    render.render(model, workdir, syntax=lammps_installation().syntax, series=series)
     with progress.bar(steps, f"lammps {model.scene.name}", "step") as shown:
         run.run(workdir, on_step=lambda step: shown.update(step - shown.n))
     log = Path(workdir) / paths.LAMMPS_LOG
     progress.note(f"lammps: {model.scene.name}: {steps} steps in {dumps.loop_time(log):.3g} s "
                   f"(its loop time; {log.name} shows the energies and the largest contact force)")
     start = time.perf_counter()
-    traj = dumps.parse(model, workdir)
-    progress.note(f"lammps: {model.scene.name}: read {traj.time_s.size} frames of its dumps in "
-                  f"{time.perf_counter() - start:.3g} s")
-    if check:
+    traj = dumps.parse(model, workdir, series)
+    progress.note(f"lammps: {model.scene.name}: read {traj.time_s.size} frames of its "
+                  f"{'slim ' if series else ''}dumps in {time.perf_counter() - start:.3g} s")
+    if check and series is None:
         health.check(model, traj)
+    elif check:
+        health.check_written(model, traj, series, dumps.thermo(log))
     if not keep_dumps:
         for name in (paths.ATOMS_DUMP, paths.CONTACTS_DUMP):
             (Path(workdir) / name).unlink(missing_ok=True)
@@ -224,9 +228,10 @@ def check_integrator(engine: str, integrator: str, path, key: str = "--integrato
 
 
 def run_engine(model, engine: str, workdir=None, check: bool = True, integrator="verlet",
-               keep_dumps: bool = False):
+               keep_dumps: bool = False, series=None):
     """Trajectory of the model in one engine; LAMMPS keeps its files in workdir (a scratch
-    folder, removed afterwards, if None), its dumps only with keep_dumps."""
+    folder, removed afterwards, if None), its dumps only with keep_dumps; given series
+    (analysis.engines.lammps.Series), a slim LAMMPS run that writes only those."""
     import tempfile
 
     from analysis.engines import ENGINES
@@ -235,9 +240,9 @@ def run_engine(model, engine: str, workdir=None, check: bool = True, integrator=
         return run_reference(model, check, integrator)
     if engine == "lammps" and workdir is None:
         with tempfile.TemporaryDirectory(prefix="lammps-") as tmp:
-            return run_lammps_engine(model, Path(tmp) / "run", check)
+            return run_lammps_engine(model, Path(tmp) / "run", check, series=series)
     if engine == "lammps":
-        return run_lammps_engine(model, workdir, check, keep_dumps)
+        return run_lammps_engine(model, workdir, check, keep_dumps, series)
     raise ValueError(f"unknown engine {engine!r}; choose one of {ENGINES}")
 
 
@@ -335,9 +340,10 @@ def lammps_record() -> dict:
     return lammps_installation().record()
 
 
-def lammps_in_scratch(model):
-    """One LAMMPS run of a model in a scratch folder of its own, removed afterwards."""
-    return run_engine(model, "lammps")
+def lammps_in_scratch(model, series=None):
+    """One LAMMPS run of a model in a scratch folder of its own, removed afterwards (a slim
+    one, given series: run_engine)."""
+    return run_engine(model, "lammps", series=series)
 
 
 def prepare(scene, engine: str = "reference", timestep=None, duration=None,

@@ -48,42 +48,89 @@ def _contact_name(model: ChainModel, c: int) -> str:
 def check(model: ChainModel, traj: Trajectory, start: int = 0) -> None:
     """Raise RunError at the first bad sample at or after index start."""
     rows = slice(start, traj.time_s.size)
-    t = traj.time_s[rows]
-    problems = []  # (sample index within rows, what happened)
-    arrays = (traj.position_m[rows], traj.velocity_m_s[rows], traj.contact_force_N[rows])
-    finite = np.all([np.isfinite(a).reshape(t.size, -1).all(axis=1) for a in arrays], axis=0)
-    if not finite.all():
-        problems.append((int(np.argmin(finite)), "a position, speed or force is not finite"))
     sub = traj.rows(rows)
+    finite = _finite(sub, (sub.position_m, sub.velocity_m_s, sub.contact_force_N))
+    problems = _finite_problems(sub.time_s, finite) + _overlap_problems(model, sub)
+    if finite.all():
+        # Damped contacts: the balance (total + dissipated) where the engine integrates the
+        # dissipation, else only a rise of the total (damping can only lower it).
+        column = "energy_balance_J" if traj.dissipated_J is not None else "energy_total_J"
+        first = observables.energies(model, traj.rows(slice(0, 1)))[column][0]
+        problems += _drift_problems(model, sub.time_s, observables.energies(model, sub)[column],
+                                    first, traj.dissipated_J is not None)
+    _raise(model, traj.engine, problems)
+
+
+def check_written(model: ChainModel, traj: Trajectory, series, thermo) -> None:
+    """The checks of a slim LAMMPS run (analysis.engines.lammps.Series: the other bodies and
+    contacts are NaN): RunError if a written number is not finite, a written contact
+    overlaps too far (as check), or the total energy of LAMMPS' thermo output (v_total,
+    every body; thermo's table, analysis.engines.lammps.dumps.thermo) drifts (not checked
+    where the thermo leaves the elastic energy out: long chains, render.ELASTIC_MAX_CONTACTS)."""
+    written = (traj.position_m[:, series.bodies], traj.velocity_m_s[:, series.bodies],
+               traj.contact_force_N[:, series.contacts])
+    finite = _finite(traj, written)
+    problems = _finite_problems(traj.time_s, finite) + _overlap_problems(model, traj)
+    if "v_elastic" in thermo:
+        total = thermo["v_total"].to_numpy()
+        problems += _drift_problems(model, thermo["time"].to_numpy(), total, total[0], False)
+    _raise(model, traj.engine, problems)
+
+
+def _finite(traj: Trajectory, arrays) -> np.ndarray:
+    """Per sample: every number of arrays (each (samples, ...)) finite."""
+    t = traj.time_s
+    return np.all([np.isfinite(a).reshape(t.size, -1).all(axis=1) for a in arrays], axis=0)
+
+
+def _finite_problems(t, finite) -> list[tuple[float, str]]:
+    """(time (s), what happened) of the first sample with a number not finite."""
+    if finite.all():
+        return []
+    return [(t[int(np.argmin(finite))], "a position, speed or force is not finite")]
+
+
+def _overlap_problems(model: ChainModel, traj: Trajectory) -> list[tuple[float, str]]:
+    """(time, what) of the first sample whose bodies have passed each other (or the wall) or
+    overlap beyond the smaller radius (NaN series, not written, are not checked)."""
     with np.errstate(invalid="ignore"):
-        ratio = _overlaps(model, sub)
+        ratio = _overlaps(model, traj)
         passed = np.argwhere(ratio > 2.0)  # centres crossed: overlap beyond both radii
         deep = np.argwhere(ratio > 1.0)
     if passed.size:
         i, c = passed[0]
-        problems.append((int(i), f"{_contact_name(model, int(c))}: the bodies have passed "
-                                 "through each other"))
-    elif deep.size:
+        return [(traj.time_s[i], f"{_contact_name(model, int(c))}: the bodies have passed "
+                                 "through each other")]
+    if deep.size:
         i, c = deep[0]
-        problems.append((int(i), f"{_contact_name(model, int(c))}: overlap {ratio[i, c]:.2f} "
-                                 "of the radius"))
+        return [(traj.time_s[i], f"{_contact_name(model, int(c))}: overlap {ratio[i, c]:.2f} "
+                                 "of the radius")]
+    return []
+
+
+def _drift_problems(model: ChainModel, t, total, first: float, balanced: bool
+                    ) -> list[tuple[float, str]]:
+    """(time, what) of the first sample whose total energy (the balance, if balanced) has
+    drifted from first by more than ENERGY_BOUND of the energy scale; with damped contacts
+    and no balance, only a rise counts."""
     scale = energy_scale(model)
-    if scale > 0 and finite.all():
-        # Damped contacts: the balance (total + dissipated) where the engine integrates the
-        # dissipation, else only a rise of the total (damping can only lower it).
-        column = "energy_balance_J" if traj.dissipated_J is not None else "energy_total_J"
-        total = observables.energies(model, sub)[column]
-        first = observables.energies(model, traj.rows(slice(0, 1)))[column][0]
-        drift = np.abs(total - first) / scale
-        if model.damping is not None and traj.dissipated_J is None:
-            drift = np.maximum(total - first, 0.0) / scale
-        if (drift > ENERGY_BOUND).any():
-            i = int(np.argmax(drift > ENERGY_BOUND))
-            problems.append((i, f"the total energy has drifted by {drift[i]:.1%} of the "
-                                f"striker's energy (bound {ENERGY_BOUND:.0%})"))
+    if scale <= 0:
+        return []
+    drift = np.abs(total - first) / scale
+    if model.damping is not None and not balanced:
+        drift = np.maximum(total - first, 0.0) / scale
+    if not (drift > ENERGY_BOUND).any():
+        return []
+    i = int(np.argmax(drift > ENERGY_BOUND))
+    return [(t[i], f"the total energy has drifted by {drift[i]:.1%} of the striker's energy "
+                   f"(bound {ENERGY_BOUND:.0%})")]
+
+
+def _raise(model: ChainModel, engine: str, problems: list[tuple[float, str]]) -> None:
+    """RunError at the earliest of the problems, if any."""
     if problems:
-        i, what = min(problems)
-        raise RunError(f"{model.scene.path}: t = {t[i]:.6g} s ({traj.engine}): {what}; fix: a "
+        t, what = min(problems)
+        raise RunError(f"{model.scene.path}: t = {t:.6g} s ({engine}): {what}; fix: a "
                        f"smaller timestep (the guard's limit is "
                        f"{limits.accurate_timestep(model):.3g} s)")
 

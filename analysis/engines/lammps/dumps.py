@@ -11,6 +11,10 @@
 - The wall force's running maximum over every step, and its step, are in the log: the wall
   block (templates/effects/wall.lmp.j2) tracks them inside the run and prints them at its
   last step. Without a wall both are 0 (the force on a missing wall is 0 at every step).
+- A slim run's dumps (analysis.engines.lammps.Series) hold only its bodies' rows (id, z, vz,
+  wall force) and their contacts. Its frames all have the same rows, so the per-atom dump is
+  read with numpy as one table (no MDAnalysis, which needs x, y, z and costs ~0.4 ms a
+  frame); the per-contact dump as above. The bodies and contacts not written are NaN.
 """
 
 import re
@@ -23,7 +27,7 @@ import pandas as pd
 from MDAnalysis.coordinates.LAMMPS import DumpReader
 
 from analysis import paths, progress
-from analysis.engines.lammps import WALL_COLUMN, WALL_MAX_TAG, thermo_rows
+from analysis.engines.lammps import WALL_COLUMN, WALL_MAX_TAG, Series, atom_id, spread, thermo_rows
 from analysis.engines.trajectory import Trajectory
 from analysis.errors import EngineError
 from analysis.model.chain import ChainModel
@@ -52,6 +56,29 @@ def read_atoms(path, n_bodies: int, has_wall: bool, on_frame: Callable[[], None]
     return np.array(steps), np.array(z), np.array(vz), np.array(wall)
 
 
+ATOMS_HEADER = 9  # lines before a frame's rows in a per-atom dump: ITEM: TIMESTEP ... ITEM: ATOMS
+
+
+def read_written_atoms(path, series: Series, has_wall: bool):
+    """Steps, z (m), vz (m/s) (the bodies not written NaN) and wall force (N) per frame from
+    a slim run's per-atom dump (rows id, z, vz[, wall force] of series.bodies, by id)."""
+    lines = np.array(Path(path).read_text().splitlines(), dtype=object)
+    rows, columns = len(series.bodies), 3 + has_wall
+    size = ATOMS_HEADER + rows
+    frames = lines.reshape(-1, size) if lines.size % size == 0 else None
+    if (frames is None or not frames.size or any(frames[:, 0] != "ITEM: TIMESTEP")
+            or any(frames[:, 3] != str(rows))):
+        raise EngineError(f"{path}: not frames of the {rows} atoms the slim run writes")
+    table = np.array(" ".join(frames[:, ATOMS_HEADER:].ravel()).split(), dtype=float)
+    table = table.reshape(len(frames), rows, columns)
+    ids = [atom_id(b) for b in series.bodies]
+    if not (table[:, :, 0] == ids).all():
+        raise EngineError(f"{path}: its rows are not atoms {ids} in order")
+    z, vz = (spread(table[:, :, i], series.bodies, series.n_bodies) for i in (1, 2))
+    wall = table[:, -1, 3] if has_wall else np.zeros(len(frames))
+    return frames[:, 1].astype(int), z, vz, wall
+
+
 def read_contacts(path, on_frame: Callable[[], None] | None = None) -> pd.DataFrame:
     """Long table (step, atom_1, atom_2, force_N) of a 'dump local' file; on_frame() after
     each frame."""
@@ -72,8 +99,10 @@ def read_contacts(path, on_frame: Callable[[], None] | None = None) -> pd.DataFr
     return pd.DataFrame(rows, columns=["step", "atom_1", "atom_2", "force_N"])
 
 
-def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int) -> np.ndarray:
-    """(n_samples, n_contacts) compressive force of contact c = atoms (c+1, c+2)."""
+def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int,
+                   written: tuple[int, ...] | None = None) -> np.ndarray:
+    """(n_samples, n_contacts) compressive force of contact c = atoms (c+1, c+2); only the
+    contacts written are (a slim run's), the others NaN."""
     lo = table[["atom_1", "atom_2"]].min(axis=1)
     hi = table[["atom_1", "atom_2"]].max(axis=1)
     far = (hi - lo != 1) & (table["force_N"] != 0.0)
@@ -83,6 +112,8 @@ def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int) -> np.
                           f"{row.step} but are not neighbours in the chain")
     frame = pd.Series(np.arange(steps.size), index=steps)
     out = np.zeros((steps.size, n_bodies - 1))
+    if written is not None:
+        out[:, np.setdiff1d(np.arange(n_bodies - 1), written)] = np.nan
     adjacent = (hi - lo) == 1
     out[frame.loc[table["step"][adjacent]].to_numpy(),
         (lo[adjacent] - 1).to_numpy()] = table["force_N"][adjacent].to_numpy()
@@ -90,21 +121,26 @@ def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int) -> np.
 
 
 def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float,
-         wall_max: tuple[float, int]) -> Trajectory:
-    """The Trajectory of the dumps; wall_max = (largest wall force over every step (N), the
-    step it came at), from ``wall_force_max``. A progress bar on a terminal: two reads per
-    frame (the per-atom and the per-contact dump)."""
+         wall_max: tuple[float, int], series: Series | None = None) -> Trajectory:
+    """The Trajectory of the dumps (of a slim run's, given its series); wall_max = (largest
+    wall force over every step (N), the step it came at), from ``wall_force_max``. A
+    progress bar on a terminal: two reads per frame (the per-atom and the per-contact dump)."""
     run = model.scene.run
     frames = run.steps // run.steps_per_output + 1
+    has_wall = model.wall is not None
     with progress.bar(2 * frames, f"reading {model.scene.name}'s dumps", "frame") as shown:
-        steps, z, vz, wall = read_atoms(atoms_path, model.n_bodies, model.wall is not None,
-                                        shown.update)
+        if series is None:
+            steps, z, vz, wall = read_atoms(atoms_path, model.n_bodies, has_wall, shown.update)
+        else:
+            steps, z, vz, wall = read_written_atoms(atoms_path, series, has_wall)
+            shown.update(frames)
         table = read_contacts(contacts_path, shown.update)
     expected = np.arange(0, run.steps + 1, run.steps_per_output)
     if not np.array_equal(steps, expected):
         raise EngineError(f"{atoms_path}: dumped steps {steps[:3]}...{steps[-1:]} are not "
                           f"0, {run.steps_per_output}, ..., {run.steps}")
-    forces = contact_matrix(table, steps, model.n_bodies)
+    forces = contact_matrix(table, steps, model.n_bodies,
+                            None if series is None else series.contacts)
     return Trajectory(engine="lammps", time_s=steps * run.timestep, position_m=z,
                       velocity_m_s=vz, contact_force_N=forces, wall_force_N=wall,
                       timestep_s=run.timestep, steps=run.steps, wall_clock_s=wall_clock_s,
@@ -134,14 +170,15 @@ def wall_force_max(log_path: Path, steps: int) -> tuple[float, int]:
     return float(force), int(step)
 
 
-def parse(model: ChainModel, workdir: Path) -> Trajectory:
-    """The Trajectory of a finished run in workdir; wall_clock_s is LAMMPS' own Loop time."""
+def parse(model: ChainModel, workdir: Path, series: Series | None = None) -> Trajectory:
+    """The Trajectory of a finished run in workdir (a slim run's, given its series: read);
+    wall_clock_s is LAMMPS' own Loop time."""
     workdir = Path(workdir)
     log = workdir / paths.LAMMPS_LOG
     wall_max = (wall_force_max(log, model.scene.run.steps) if model.wall is not None
                 else (0.0, 0))
     return read(model, workdir / paths.ATOMS_DUMP, workdir / paths.CONTACTS_DUMP,
-                wall_clock_s=loop_time(log), wall_max=wall_max)
+                wall_clock_s=loop_time(log), wall_max=wall_max, series=series)
 
 
 def thermo(log_path: Path) -> pd.DataFrame:

@@ -17,7 +17,8 @@ import math
 from pathlib import Path
 
 from analysis import paths, templating
-from analysis.engines.lammps import WALL_FIX, WALL_MAX_TAG, installation
+from analysis.engines.lammps import WALL_FIX, WALL_MAX_TAG, Series, atom_id, installation
+from analysis.errors import EngineError
 from analysis.files import write_text
 from analysis.model import hertz
 from analysis.model.chain import ChainModel
@@ -36,11 +37,6 @@ THERMO_LINES = 100
 THERMO_MIN_STEPS = 100
 ELASTIC_TERMS_PER_VARIABLE = 200  # terms of the sum per variable (short formulas)
 ELASTIC_MAX_CONTACTS = 1000
-
-
-def atom_id(body: int) -> int:
-    """LAMMPS atom id of a body (ids start at 1)."""
-    return body + 1
 
 
 def _law(model: ChainModel, body: int) -> tuple:
@@ -182,11 +178,26 @@ def thermo_context(model: ChainModel, lines: int = THERMO_LINES) -> dict:
             "contacts": model.n_bodies - 1, "max_contacts": ELASTIC_MAX_CONTACTS}
 
 
-def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None) -> dict:
+def atom_ranges(bodies) -> str:
+    """The atom ids of bodies (sorted) as LAMMPS' group ranges: "1:2 9:15 33"."""
+    ids = [atom_id(b) for b in bodies]
+    runs, start = [], 0
+    for i in range(1, len(ids) + 1):
+        if i == len(ids) or ids[i] != ids[i - 1] + 1:
+            runs.append(str(ids[start]) if i - 1 == start else f"{ids[start]}:{ids[i - 1]}")
+            start = i
+    return " ".join(runs)
+
+
+def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None,
+            series: Series | None = None) -> dict:
     """Everything chain.lmp.j2 and chain.data.j2 need, from the model and the syntax of the
     LAMMPS that will run it (installation.syntax: its version-dependent keywords; None: the
     newest, the wheel's). dumps=False leaves the per-atom and per-contact dumps out (for
-    timing LAMMPS without its output: such a run cannot be parsed into a Trajectory)."""
+    timing LAMMPS without its output: such a run cannot be parsed into a Trajectory);
+    series makes it a slim run, whose dumps hold only those bodies and their contacts."""
+    if series is not None and series.n_bodies != model.n_bodies:
+        raise EngineError(f"{series} is not of this model's {model.n_bodies} bodies")
     scene = model.scene
     body_type, types, pairs = _types_context(model)
     names = ["striker"] + [f"bead {b}" for b in range(1, model.n_bodies)]
@@ -213,6 +224,7 @@ def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None) -
         "wall_max_tag": WALL_MAX_TAG,
         # a timing run (no dumps) prints its thermo at the start and the end only
         "dumps": dumps, "thermo": thermo_context(model, THERMO_LINES if dumps else 1),
+        "series": None if series is None else {"ids": atom_ranges(series.bodies)},
         "atoms_dump": paths.ATOMS_DUMP, "contacts_dump": paths.CONTACTS_DUMP,
         "box": {"xlo": -width, "xhi": width, "ylo": -width, "yhi": width,
                 "zlo": min(0.0, model.position.min()) - width,
@@ -221,12 +233,12 @@ def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None) -
     }
 
 
-def render(model: ChainModel, workdir: Path, dumps: bool = True, syntax: dict | None = None
-           ) -> Path:
+def render(model: ChainModel, workdir: Path, dumps: bool = True, syntax: dict | None = None,
+           series: Series | None = None) -> Path:
     """Write the input and data files for the model into workdir, in the syntax of the LAMMPS
-    that will run them (context); return the input's path."""
+    that will run them (context; series: a slim run's); return the input's path."""
     workdir = Path(workdir)
-    ctx = context(model, dumps, syntax)
+    ctx = context(model, dumps, syntax, series)
     write_text(workdir / paths.LAMMPS_DATA, templating.render("chain.data.j2", ctx))
     write_text(workdir / paths.LAMMPS_INPUT, templating.render("chain.lmp.j2", ctx))
     return workdir / paths.LAMMPS_INPUT

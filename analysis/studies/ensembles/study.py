@@ -13,7 +13,9 @@ than that; the ensemble draws them (inputs/studies/ensembles.yaml):
   state is that of the drawn masses).
 
 Realisation i is the same in both engines (same draws); the reference runs all of them,
-LAMMPS the first few. Per realisation, every claim is measured with its own measure
+LAMMPS the first few, as slim runs that write only the series the ensemble reads (``series``:
+the wall force, the striker's contact and the soft sections; checked on the reference's first
+realisation, whose measures must be the same from those series alone). Per realisation, every claim is measured with its own measure
 (analysis.paper.claims) on that realisation's runs of its scenes, and its verdict rule says
 whether it holds. A claim holds on the ensemble when it holds in at least decisive_fraction
 of the realisations (of each engine), fails when it holds in at most 1 - decisive_fraction,
@@ -28,7 +30,8 @@ import numpy as np
 
 from analysis import runner
 from analysis.engines import cost, reference
-from analysis.errors import InputError
+from analysis.engines.lammps import Series
+from analysis.errors import EngineError, InputError
 from analysis.measure import metrics, observables
 from analysis.measure.runs import MemoryRuns
 from analysis.measure.statistics import QUANTILES, quantiles, two_sample
@@ -38,6 +41,7 @@ from analysis.paper import claims
 # The wall force oscillates too fast for a band of its samples to be read: the bands show its
 # envelope, the largest dynamic wall force over a sliding window of this length (s).
 ENVELOPE_WINDOW = 50e-6
+SOFT = "ptfe"  # the material of the soft sections, whose energy the ensemble follows
 
 
 def ensemble_scenes(chaotic: set[str], available: set[str]) -> tuple[list[str], list]:
@@ -68,8 +72,8 @@ def scene_measures(model, traj, signals) -> dict:
     from scipy.ndimage import maximum_filter1d
     t = signals["time_s"].to_numpy()
     wall = signals["wall_N"].to_numpy()
-    soft = (observables.soft_energy_fraction(model, signals)
-            if any(s.material == "ptfe" for s in model.sections) else np.full(t.size, np.nan))
+    soft = (observables.soft_energy_fraction(model, signals, SOFT)
+            if any(s.material == SOFT for s in model.sections) else np.full(t.size, np.nan))
     window = max(1, round(ENVELOPE_WINDOW / model.scene.run.output_interval))
     return {"wall_peak_N": observables.step_wall_peak(traj)[0],
             "rise_time_s": metrics.rise_time(t, wall),
@@ -77,25 +81,72 @@ def scene_measures(model, traj, signals) -> dict:
             "soft_fraction": soft, "time_s": t}
 
 
+def series(model) -> Series:
+    """What the ensemble reads of a run (scene_measures and the claims that use the chaotic
+    scenes), as a slim LAMMPS run writes it: the wall force (the bottom bead's row), the
+    striker and bead 1 (late_soft_fraction asks whether the striker has left), and each soft
+    section's beads with the bead on either side (its energy: their velocities, and the forces
+    and overlaps of its inner and boundary contacts)."""
+    bodies = {0, 1}
+    for span in model.sections:
+        if span.material == SOFT:
+            bodies.update(range(span.first_bead - 1, min(span.last_bead + 1, model.n_beads) + 1))
+    return Series(tuple(bodies), model.n_bodies)
+
+
+def measures(models: dict, trajectories: dict, used: list, engine: str) -> tuple[dict, dict]:
+    """One realisation's runs of the scenes (name -> model, trajectory): per scene its
+    scene_measures, per claim (of used) its values."""
+    runs = MemoryRuns()
+    for name, model in models.items():
+        runs.add(model, trajectories[name], engine)
+    return ({name: scene_measures(model, trajectories[name], runs.signals(name, engine))
+             for name, model in models.items()},
+            {claim.key: claims.measure(claim, runs, engine) for claim in used})
+
+
+def _same(a, b) -> bool:
+    """Nested dicts and tuples of numbers and arrays equal, NaN equal to NaN."""
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, tuple):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return np.array_equal(a, b, equal_nan=True)
+
+
+def check_series(models: dict, trajectories: dict, used: list, engine: str,
+                 full: tuple[dict, dict]) -> None:
+    """EngineError unless the measures (full, measures' answer) are the same from the
+    series a slim run writes (``series``) alone: what the ensemble reads is all written."""
+    slim = measures(models, {n: series(models[n]).keep(t) for n, t in trajectories.items()},
+                    used, engine)
+    for kind, got, want in zip(("scene", "claim"), slim, full, strict=True):
+        wrong = [key for key in want if not _same(got[key], want[key])]
+        if wrong:
+            raise EngineError(f"the ensemble's {kind} measures of {', '.join(wrong)} read series "
+                              "its slim LAMMPS runs do not write; fix: add them to "
+                              "analysis.studies.ensembles.study.series")
+
+
 def run(scenes: dict, used: list, config: dict, engine: str, count: int, simulate,
-        workers: int = 1):
+        workers: int = 1, check: bool = False):
     """count realisations of the scenes (name -> Scene) in one engine, simulate(model) giving
     each trajectory (on workers threads: for LAMMPS, whose runs are processes of their own):
     per scene the lists of scene_measures, per claim (of used) the list of its values, one
-    per realisation."""
+    per realisation. check: check_series on the first realisation."""
     per_scene = {name: [] for name in scenes}
     values = {c.key: [] for c in used}
     with ThreadPoolExecutor(max_workers=workers) as pool:
         for i in range(count):
             models = {name: draw(scene, i, config) for name, scene in scenes.items()}
             trajectories = dict(zip(models, pool.map(simulate, models.values()), strict=True))
-            runs = MemoryRuns()
-            for name, model in models.items():
-                runs.add(model, trajectories[name], engine)
-                per_scene[name].append(scene_measures(model, trajectories[name],
-                                                      runs.signals(name, engine)))
+            found = measures(models, trajectories, used, engine)
+            if check and i == 0:
+                check_series(models, trajectories, used, engine, found)
+            for name in scenes:
+                per_scene[name].append(found[0][name])
             for claim in used:
-                values[claim.key].append(claims.measure(claim, runs, engine))
+                values[claim.key].append(found[1][claim.key])
     return per_scene, values
 
 
@@ -124,14 +175,16 @@ def study(all_scenes: dict, chaotic: set[str], config: dict, lammps=None,
           workers: int = 2) -> tuple[dict, dict]:
     """The ensembles: (the record for ensembles.json, the bands for the figure: per scene
     and engine, band() of the wall force's envelope and the soft-section energy).
-    lammps(model) runs a model in LAMMPS (analysis.pipeline.steps); without it, the
-    reference alone."""
+    lammps(model, series) runs a model in LAMMPS writing those series (a slim run:
+    analysis.runner.lammps_in_scratch); without it, the reference alone."""
     names, used = ensemble_scenes(chaotic, set(all_scenes))
     scenes = {n: all_scenes[n] for n in names}
     engines = {"reference": (config["realisations"], reference.simulate, 1)}
     if lammps is not None and config["lammps_realisations"]:
-        engines["lammps"] = (config["lammps_realisations"], lammps, workers)
-    results = {e: run(scenes, used, config, e, n, simulate, w)
+        engines["lammps"] = (config["lammps_realisations"],
+                             lambda model: lammps(model, series(model)), workers)
+    results = {e: run(scenes, used, config, e, n, simulate, w,
+                      check=e == "reference" and "lammps" in engines)
                for e, (n, simulate, w) in engines.items()}
     record = {"config": config, "chaotic": sorted(chaotic), "scenes": {}, "claims": {}}
     bands = {}
