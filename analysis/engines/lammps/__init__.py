@@ -76,10 +76,6 @@ class Series:
                                               self.contacts, n - 1))
 
 
-def spread(self, values, columns, width: int | None = None):
-        return spread(values, columns, self.n_bodies if width is None else width)
-
-
 def spread(values, columns, width: int):
     """(samples, width) array with values (samples, len(columns)) in columns, NaN elsewhere."""
     import numpy as np

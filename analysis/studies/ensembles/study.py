@@ -15,13 +15,13 @@ than that; the ensemble draws them (inputs/studies/ensembles.yaml):
 Realisation i is the same in both engines (same draws); the reference runs all of them,
 LAMMPS the first few, as slim runs that write only the series the ensemble reads (``series``:
 the wall force, the striker's contact and the soft sections; checked on the reference's first
-realisation, whose measures must be the same from those series alone). Per realisation, every claim is measured with its own measure
-(analysis.paper.claims) on that realisation's runs of its scenes, and its verdict rule says
-whether it holds. A claim holds on the ensemble when it holds in at least decisive_fraction
-of the realisations (of each engine), fails when it holds in at most 1 - decisive_fraction,
-and is undecided in between. The two engines are checked to draw from one distribution by
-two-sample tests (Mann-Whitney U and Kolmogorov-Smirnov) on each chaotic scene's wall peak
-and wall rise time.
+realisation, whose measures must be the same from those series alone). Per realisation,
+every claim is measured with its own measure (analysis.paper.claims) on that realisation's
+runs of its scenes, and its verdict rule says whether it holds. A claim holds on the
+ensemble when it holds in at least decisive_fraction of the realisations (of each engine),
+fails when it holds in at most 1 - decisive_fraction, and is undecided in between. The two
+engines are checked to draw from one distribution by two-sample tests (Mann-Whitney U and
+Kolmogorov-Smirnov) on each chaotic scene's wall peak and wall rise time.
 """
 
 from concurrent.futures import ThreadPoolExecutor
