@@ -173,3 +173,32 @@ def test_lammps_error_is_surfaced(make_model, tmp_path, monkeypatch):
     monkeypatch.setattr(render, "render", broken_render)
     with pytest.raises(EngineError, match=r"ERROR: .*nve/bogus"):
         run_engine(model, "lammps", tmp_path)
+
+
+@pytest.mark.lammps
+def test_a_slim_run_writes_the_full_runs_numbers_of_its_series(tmp_path):
+    """The ensembles' slim run (the double container's wall, striker contact and soft
+    sections, analysis.studies.ensembles.study.series) against the full run of the same
+    realisation: its series are the full dumps' bit for bit (exact: the same LAMMPS run, its
+    doubles printed at %.17g in both, which round-trips them; only what is printed differs),
+    the rest NaN, the wall's maximum over every step the same; and the ensemble's measures
+    of it are those of the full run."""
+    from analysis.model.realisations import draw
+    from analysis.runner import load_scene
+    from analysis.setup.schema import load_validated
+    from analysis.studies.ensembles import study
+    config = load_validated(paths.ENSEMBLE_STUDY, "ensembles.schema.json")
+    scene = load_scene(paths.scene_file("double_container_shock"), duration=1e-3)
+    model = draw(scene, 1, config)
+    series = study.series(model)
+    full = run_engine(model, "lammps", tmp_path / "full")
+    slim = run_engine(model, "lammps", tmp_path / "slim", series=series)
+    kept = series.keep(full)
+    for name in ("time_s", "position_m", "velocity_m_s", "contact_force_N", "wall_force_N"):
+        np.testing.assert_array_equal(getattr(slim, name), getattr(kept, name), err_msg=name)
+    assert np.isnan(slim.position_m[:, 3]).all()  # bead 3, top steel: not written
+    assert (slim.wall_force_max_N, slim.wall_force_max_time_s) == (
+        full.wall_force_max_N, full.wall_force_max_time_s)
+    assert slim.wall_force_N.max() > 0  # the pulse has reached the wall within the 1 ms
+    np.testing.assert_equal(study.measures({scene.name: model}, {scene.name: slim}, [], "lammps"),
+                            study.measures({scene.name: model}, {scene.name: full}, [], "lammps"))

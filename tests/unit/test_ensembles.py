@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from analysis import paths
-from analysis.errors import InputError
+from analysis.engines.lammps import Series
+from analysis.errors import EngineError, InputError
 from analysis.measure import statistics
 from analysis.model import chain, realisations
 from analysis.paper import claims
@@ -92,3 +93,38 @@ def test_ensembles_past_the_time_limit_are_refused_before_any_run(tmp_path):
     with pytest.raises(InputError) as raised:
         ensembles.check_cost(loaded, names, huge, paths.ENSEMBLE_STUDY)
     assert "realisations" in str(raised.value) and "over the limit" in str(raised.value)
+
+
+def _short_runs(names, duration=2e-4):
+    """Realisation 0 of the scenes, cut to duration (s), in the reference: models, trajectories."""
+    from analysis.engines import reference
+    models = {n: realisations.draw(scenes.load(paths.scene_file(n)).with_run(duration=duration),
+                                   0, CONFIG) for n in names}
+    return models, {n: reference.simulate(m) for n, m in models.items()}
+
+
+def test_the_slim_lammps_series_hold_everything_the_ensemble_reads(monkeypatch):
+    """check_series: every scene measure and claim value is the same (bit for bit, NaN for
+    NaN) from the series a slim LAMMPS run writes alone; a series left out is one line."""
+    names = ["double_container_shock", "double_container_solitary", "uniform_steel_shock"]
+    used = [c for c in claims.CLAIMS if c.key in ("shock_transformer", "shock_rise")]
+    models, trajectories = _short_runs(names)
+    full = ensembles.measures(models, trajectories, used, "reference")
+    ensembles.check_series(models, trajectories, used, "reference", full)
+    # the double container: the striker and bead 1, each soft section with a bead either
+    # side, the bottom bead (the wall force): 17 of 33 bodies
+    assert ensembles.series(models["double_container_shock"]).bodies == (
+        0, 1, *range(8, 15), *range(19, 26), 32)
+    # without the bead below each soft section (its boundary contact's overlap), their
+    # energy is NaN: refused, naming the scenes
+    original = ensembles.series
+
+    def without_below(model):
+        below = {s.last_bead + 1 for s in model.sections if s.material == ensembles.SOFT}
+        return Series(tuple(set(original(model).bodies) - below), model.n_bodies)
+
+    monkeypatch.setattr(ensembles, "series", without_below)
+    with pytest.raises(EngineError, match="scene measures of double_container_shock, "
+                                          "double_container_solitary read series") as raised:
+        ensembles.check_series(models, trajectories, used, "reference", full)
+    assert "\n" not in str(raised.value)

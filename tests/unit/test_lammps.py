@@ -6,10 +6,11 @@ import os
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from analysis import paths
-from analysis.engines.lammps import dumps, render, run
+from analysis.engines.lammps import Series, dumps, render, run
 from analysis.errors import EngineError
 from analysis.model import chain, hertz
 from analysis.paths import REPO
@@ -132,3 +133,110 @@ def test_missing_lmp_is_a_clear_error(monkeypatch, tmp_path):
     monkeypatch.setenv("PATH", str(tmp_path))
     with pytest.raises(EngineError, match="lmp' not found"):
         run.executable()
+
+
+def _slim(model):
+    """The ensembles' series of a model: the wall, the striker's contact, the soft sections."""
+    from analysis.studies.ensembles import study
+    return study.series(model)
+
+
+def test_a_slim_run_dumps_only_its_series(make_model, tmp_path):
+    """A slim run's input: the group of its atoms (ranges), their id, z, vz and wall force,
+    and the forces of the pairs within the group; the full run's dumps are untouched (the
+    golden files pin them)."""
+    model = make_model(chain=[{"material": "steel316", "count": 3},
+                              {"material": "ptfe", "count": 2},
+                              {"material": "steel316", "count": 3}],
+                       wall={"material": "steel316"}, gravity=9.81)
+    series = _slim(model)
+    assert series.bodies == (0, 1, 3, 4, 5, 6, 8)  # the soft beads 4-5 and one either side
+    assert series.contacts == (0, 3, 4, 5)
+    render.render(model, tmp_path, series=series)
+    text = (tmp_path / paths.LAMMPS_INPUT).read_text()
+    assert "group           written id 1:2 4:7 9\n" in text
+    assert " atoms written custom 100 atoms.dump id z vz f_wall[4]\n" in text
+    assert "compute         written_force written pair/local force\n" in text
+    assert "c_contact_atoms[1] c_contact_atoms[2] c_written_force\n" in text
+    assert "v_z_full" not in text
+    with pytest.raises(EngineError, match="not of this model"):
+        render.render(model, tmp_path, series=Series((0,), model.n_bodies + 1))
+
+
+def _dump_frames(traj, model, series) -> tuple[str, str]:
+    """The text LAMMPS writes for a slim run of series (dump custom id z vz f_wall[4], sorted
+    by id; dump local of the pairs in the group), from a trajectory, at %.17g."""
+    atoms, contacts = [], []
+    box = "ITEM: BOX BOUNDS ff ff mm\n-1 1\n-1 1\n-1 1\n"
+    step_of = np.rint(traj.time_s / model.scene.run.timestep).astype(int)
+    for i, step in enumerate(step_of):
+        atoms.append(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(series.bodies)}\n{box}"
+                     "ITEM: ATOMS id z vz f_wall[4]\n")
+        for b in series.bodies:
+            wall = traj.wall_force_N[i] if b == model.n_bodies - 1 else 0.0
+            atoms.append(f"{b + 1} {traj.position_m[i, b]:.17g} {traj.velocity_m_s[i, b]:.17g} "
+                         f"{wall:.17g}\n")
+        touching = [c for c in series.contacts if traj.contact_force_N[i, c] > 0]
+        contacts.append(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ENTRIES\n{len(touching)}\n{box}"
+                        "ITEM: ENTRIES c_contact_atoms[1] c_contact_atoms[2] c_written_force\n")
+        contacts += [f"{c + 2} {c + 1} {traj.contact_force_N[i, c]:.17g} \n" for c in touching]
+    return "".join(atoms), "".join(contacts)
+
+
+def test_a_slim_run_reads_back_its_series_exactly_and_nan_elsewhere(make_model, tmp_path):
+    """The slim dumps, read with numpy, give back the written numbers bit for bit (%.17g
+    round-trips a double) and NaN for the series not written: Series.keep of the run."""
+    from analysis.engines import reference
+    model = make_model(chain=[{"material": "steel316", "count": 3},
+                              {"material": "ptfe", "count": 2},
+                              {"material": "steel316", "count": 3}],
+                       wall={"material": "steel316"}, gravity=9.81,
+                       run={"duration": 2e-4, "timestep": 1e-8, "output_interval": 1e-6})
+    traj, series = reference.simulate(model), _slim(model)
+    atoms, contacts = _dump_frames(traj, model, series)
+    (tmp_path / paths.ATOMS_DUMP).write_text(atoms)
+    (tmp_path / paths.CONTACTS_DUMP).write_text(contacts)
+    read = dumps.read(model, tmp_path / paths.ATOMS_DUMP, tmp_path / paths.CONTACTS_DUMP, 1.0,
+                      (traj.wall_force_max_N, 0), series)
+    want = series.keep(traj)
+    for name in ("time_s", "position_m", "velocity_m_s", "contact_force_N", "wall_force_N"):
+        np.testing.assert_array_equal(getattr(read, name), getattr(want, name), err_msg=name)
+    assert np.isnan(read.position_m[:, 2]).all() and np.isnan(read.contact_force_N[:, 1]).all()
+    # a dump cut short, or of other atoms, is one line naming the file
+    short, other = tmp_path / "short.dump", tmp_path / "other.dump"
+    short.write_text(atoms[: len(atoms) // 2])
+    other.write_text(atoms.replace("\n9 ", "\n8 "))  # the bottom bead's rows, of atom 8
+    with pytest.raises(EngineError, match="short.dump: not frames of the 7 atoms"):
+        dumps.read_written_atoms(short, series, True)
+    with pytest.raises(EngineError, match="other.dump: its rows are not atoms"):
+        dumps.read_written_atoms(other, series, True)
+
+
+def test_a_slim_run_is_checked_on_what_it_wrote_and_its_thermo_energy(make_model):
+    """health.check_written: the written series finite, and LAMMPS' own total energy (the
+    thermo's v_total, every body) within the drift bound; the NaN series are not written,
+    not faults."""
+    import pandas as pd
+
+    from analysis.engines import reference
+    from analysis.errors import RunError
+    from analysis.measure import health, observables
+    model = make_model(chain=[{"material": "steel316", "count": 3},
+                              {"material": "ptfe", "count": 2},
+                              {"material": "steel316", "count": 3}],
+                       wall={"material": "steel316"}, gravity=9.81,
+                       run={"duration": 2e-4, "timestep": 1e-8, "output_interval": 1e-6})
+    traj, series = reference.simulate(model), _slim(model)
+    slim = series.keep(traj)
+    energies = observables.energies(model, traj)
+    thermo = pd.DataFrame({"time": traj.time_s, "v_elastic": energies["energy_elastic_J"],
+                           "v_total": energies["energy_total_J"]})
+    health.check_written(model, slim, series, thermo)
+    drifted = thermo.assign(v_total=thermo["v_total"] + np.where(
+        traj.time_s > 1e-4, 0.02 * health.energy_scale(model), 0.0))  # 2 % over the 1 % bound
+    with pytest.raises(RunError, match=r"t = 0\.000101 s .*drifted by 2\.0%"):
+        health.check_written(model, slim, series, drifted)
+    broken = replace(slim, contact_force_N=slim.contact_force_N.copy())
+    broken.contact_force_N[50, series.contacts[-1]] = np.nan
+    with pytest.raises(RunError, match=r"t = 5e-05 s .*not finite"):
+        health.check_written(model, broken, series, thermo)
