@@ -8,7 +8,8 @@ The figures are measured on this project's 2-core machine by benchmarks/scale.py
 - LAMMPS: 2.7-3.2 us per step on 33 bodies, 70-110 ns per body and step from 1000 to
   100 000 beads (pair granular ~60 %, the fixes ~20 %), modelled as 1 us + 80 ns per body;
   each dump frame ~3-4 us per body to write and ~6-7 us per body to read back
-  (dumps.parse); set-up ~0.2 s plus ~20 us per body (rendering the data file, read_data,
+  (dumps.parse; a slim run's few bodies, read with numpy, ~4 and ~5 us per written body:
+  analysis.engines.lammps.Series); set-up ~0.2 s plus ~20 us per body (rendering the data file, read_data,
   neighbour lists). Two MPI ranks gave 0.3-1.5x the speed of one on this shared machine;
   the estimates assume one. Memory: ~50 MB for the process (the wheel's Python launcher
   and lmp), ~1 kB per atom, 16 bytes per step for the wall's running maximum (fix vector),
@@ -69,14 +70,16 @@ def signal_values(scene: Scene) -> int:
     return samples(scene) * (2 + len(scene.sensors) + energies)
 
 
-def seconds(scene: Scene, engine: str) -> float:
-    """Estimated run time (s), from the scene alone (before its model is built)."""
+def seconds(scene: Scene, engine: str, written: int | None = None) -> float:
+    """Estimated run time (s), from the scene alone (before its model is built); a LAMMPS
+    run that writes only written bodies' series (a slim run) pays the dumps for those."""
     steps, n = scene.run.steps, scene.bead_count + 1
     if engine == "reference":
         return steps * n * REFERENCE_NS_PER_BODY_STEP * 1e-9
     return (LAMMPS_SETUP_S + n * LAMMPS_SETUP_NS_PER_BODY * 1e-9
             + steps * (LAMMPS_NS_PER_STEP + n * LAMMPS_NS_PER_BODY_STEP) * 1e-9
-            + samples(scene) * n * LAMMPS_NS_PER_BODY_FRAME * 1e-9)
+            + samples(scene) * (n if written is None else written) * LAMMPS_NS_PER_BODY_FRAME
+            * 1e-9)
 
 
 def memory_bytes(scene: Scene, engine: str, keep_trajectory: bool = True) -> float:

@@ -124,7 +124,7 @@ SUBSTEPS = {"verlet": (1.0,),
             "yoshida4": (1.0 / (2.0 - _CBRT2), -_CBRT2 / (2.0 - _CBRT2), 1.0 / (2.0 - _CBRT2))}
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # without the GIL: runs on several threads go in parallel
 def _integrate(z, v, f, g, mass, radius, k, k_wall, body_force, gamma, gamma_wall, dt, weights,
                first, stop, steps_per_sample, peak, offset, out_z, out_v, out_fc, out_fw, out_d):
     """Advance (z, v) in place, with f the net forces of the current state (computed here for

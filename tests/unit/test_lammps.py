@@ -135,6 +135,20 @@ def test_missing_lmp_is_a_clear_error(monkeypatch, tmp_path):
         run.executable()
 
 
+# A chain with one soft section (beads 4-5) on a wall, for the slim runs' tests.
+SOFT_CHAIN = dict(chain=[{"material": "steel316", "count": 3}, {"material": "ptfe", "count": 2},
+                         {"material": "steel316", "count": 3}],
+                  wall={"material": "steel316"}, gravity=9.81)
+
+
+def _soft_run(make_model):
+    """SOFT_CHAIN for 200 us in the reference: model, trajectory, the ensembles' series."""
+    from analysis.engines import reference
+    model = make_model(**SOFT_CHAIN, run={"duration": 2e-4, "timestep": 1e-8,
+                                          "output_interval": 1e-6})
+    return model, reference.simulate(model), _slim(model)
+
+
 def _slim(model):
     """The ensembles' series of a model: the wall, the striker's contact, the soft sections."""
     from analysis.studies.ensembles import study
@@ -145,10 +159,7 @@ def test_a_slim_run_dumps_only_its_series(make_model, tmp_path):
     """A slim run's input: the group of its atoms (ranges), their id, z, vz and wall force,
     and the forces of the pairs within the group; the full run's dumps are untouched (the
     golden files pin them)."""
-    model = make_model(chain=[{"material": "steel316", "count": 3},
-                              {"material": "ptfe", "count": 2},
-                              {"material": "steel316", "count": 3}],
-                       wall={"material": "steel316"}, gravity=9.81)
+    model = make_model(**SOFT_CHAIN)
     series = _slim(model)
     assert series.bodies == (0, 1, 3, 4, 5, 6, 8)  # the soft beads 4-5 and one either side
     assert series.contacts == (0, 3, 4, 5)
@@ -186,13 +197,7 @@ def _dump_frames(traj, model, series) -> tuple[str, str]:
 def test_a_slim_run_reads_back_its_series_exactly_and_nan_elsewhere(make_model, tmp_path):
     """The slim dumps, read with numpy, give back the written numbers bit for bit (%.17g
     round-trips a double) and NaN for the series not written: Series.keep of the run."""
-    from analysis.engines import reference
-    model = make_model(chain=[{"material": "steel316", "count": 3},
-                              {"material": "ptfe", "count": 2},
-                              {"material": "steel316", "count": 3}],
-                       wall={"material": "steel316"}, gravity=9.81,
-                       run={"duration": 2e-4, "timestep": 1e-8, "output_interval": 1e-6})
-    traj, series = reference.simulate(model), _slim(model)
+    model, traj, series = _soft_run(make_model)
     atoms, contacts = _dump_frames(traj, model, series)
     (tmp_path / paths.ATOMS_DUMP).write_text(atoms)
     (tmp_path / paths.CONTACTS_DUMP).write_text(contacts)
@@ -218,15 +223,9 @@ def test_a_slim_run_is_checked_on_what_it_wrote_and_its_thermo_energy(make_model
     not faults."""
     import pandas as pd
 
-    from analysis.engines import reference
     from analysis.errors import RunError
     from analysis.measure import health, observables
-    model = make_model(chain=[{"material": "steel316", "count": 3},
-                              {"material": "ptfe", "count": 2},
-                              {"material": "steel316", "count": 3}],
-                       wall={"material": "steel316"}, gravity=9.81,
-                       run={"duration": 2e-4, "timestep": 1e-8, "output_interval": 1e-6})
-    traj, series = reference.simulate(model), _slim(model)
+    model, traj, series = _soft_run(make_model)
     slim = series.keep(traj)
     energies = observables.energies(model, traj)
     thermo = pd.DataFrame({"time": traj.time_s, "v_elastic": energies["energy_elastic_J"],

@@ -35,6 +35,7 @@ from analysis.errors import EngineError, InputError
 from analysis.measure import metrics, observables
 from analysis.measure.runs import MemoryRuns
 from analysis.measure.statistics import QUANTILES, quantiles, two_sample
+from analysis.model import chain
 from analysis.model.realisations import draw
 from analysis.paper import claims
 
@@ -54,9 +55,11 @@ def ensemble_scenes(chaotic: set[str], available: set[str]) -> tuple[list[str], 
 
 def check_cost(scenes: dict, names: list[str], config: dict, config_path,
                max_hours: float = runner.MAX_HOURS) -> None:
-    """Refuse ensembles estimated (analysis.engines.cost) to take longer than max_hours."""
+    """Refuse ensembles estimated (analysis.engines.cost) to take longer than max_hours (the
+    LAMMPS runs slim: writing their series alone)."""
     hours = sum(config["realisations"] * cost.seconds(scenes[n], "reference")
-                + config["lammps_realisations"] * cost.seconds(scenes[n], "lammps")
+                + config["lammps_realisations"] * cost.seconds(
+                    scenes[n], "lammps", len(series(chain.build(scenes[n])).bodies))
                 for n in names) / 3600.0
     if hours > max_hours:
         raise InputError(config_path, "realisations", f"the ensembles of {len(names)} scenes "
@@ -131,23 +134,28 @@ def check_series(models: dict, trajectories: dict, used: list, engine: str,
 def run(scenes: dict, used: list, config: dict, engine: str, count: int, simulate,
         workers: int = 1, check: bool = False):
     """count realisations of the scenes (name -> Scene) in one engine, simulate(model) giving
-    each trajectory (on workers threads: for LAMMPS, whose runs are processes of their own):
-    per scene the lists of scene_measures, per claim (of used) the list of its values, one
-    per realisation. check: check_series on the first realisation."""
-    per_scene = {name: [] for name in scenes}
-    values = {c.key: [] for c in used}
+    each trajectory, workers realisations at a time (threads: the reference's kernel runs
+    without the GIL, LAMMPS runs are processes of their own; the realisations are independent,
+    so the numbers do not depend on the order they finish in): per scene the lists of
+    scene_measures, per claim (of used) the list of its values, one per realisation.
+    check: check_series on the first realisation."""
+    def realisation(i: int) -> tuple[dict, dict]:
+        models = {name: draw(scene, i, config) for name, scene in scenes.items()}
+        trajectories = {name: simulate(model) for name, model in models.items()}
+        found = measures(models, trajectories, used, engine)
+        if check and i == 0:
+            check_series(models, trajectories, used, engine, found)
+        return found
+
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        for i in range(count):
-            models = {name: draw(scene, i, config) for name, scene in scenes.items()}
-            trajectories = dict(zip(models, pool.map(simulate, models.values()), strict=True))
-            found = measures(models, trajectories, used, engine)
-            if check and i == 0:
-                check_series(models, trajectories, used, engine, found)
-            for name in scenes:
-                per_scene[name].append(found[0][name])
-            for claim in used:
-                values[claim.key].append(found[1][claim.key])
-    return per_scene, values
+        futures = [pool.submit(realisation, i) for i in range(count)]
+        try:
+            found = [f.result() for f in futures]
+        except BaseException:
+            pool.shutdown(cancel_futures=True)  # the first error ends the ensemble
+            raise
+    return ({name: [f[0][name] for f in found] for name in scenes},
+            {claim.key: [f[1][claim.key] for f in found] for claim in used})
 
 
 def claim_summary(claim, samples: list[tuple], config: dict) -> dict:
@@ -179,7 +187,7 @@ def study(all_scenes: dict, chaotic: set[str], config: dict, lammps=None,
     analysis.runner.lammps_in_scratch); without it, the reference alone."""
     names, used = ensemble_scenes(chaotic, set(all_scenes))
     scenes = {n: all_scenes[n] for n in names}
-    engines = {"reference": (config["realisations"], reference.simulate, 1)}
+    engines = {"reference": (config["realisations"], reference.simulate, workers)}
     if lammps is not None and config["lammps_realisations"]:
         engines["lammps"] = (config["lammps_realisations"],
                              lambda model: lammps(model, series(model)), workers)
