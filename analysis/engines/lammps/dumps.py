@@ -13,8 +13,9 @@
   last step. Without a wall both are 0 (the force on a missing wall is 0 at every step).
 - A slim run's dumps (analysis.engines.lammps.Series) hold only its bodies' rows (id, z, vz,
   wall force) and their contacts. Its frames all have the same rows, so the per-atom dump is
-  read with numpy as one table (no MDAnalysis, which needs x, y, z and costs ~0.4 ms a
-  frame); the per-contact dump as above. The bodies and contacts not written are NaN.
+  read with numpy as one table (no MDAnalysis, which needs x, y, z and is most of the time a
+  full run's reading takes); the per-contact dump as above. The bodies and contacts not
+  written are NaN.
 """
 
 import re
@@ -101,8 +102,8 @@ def read_contacts(path, on_frame: Callable[[], None] | None = None) -> pd.DataFr
 
 def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int,
                    written: tuple[int, ...] | None = None) -> np.ndarray:
-    """(n_samples, n_contacts) compressive force of contact c = atoms (c+1, c+2); only the
-    contacts written are (a slim run's), the others NaN."""
+    """(n_samples, n_contacts) compressive force of contact c = atoms (c+1, c+2); given the
+    contacts written (a slim run's), the others NaN."""
     lo = table[["atom_1", "atom_2"]].min(axis=1)
     hi = table[["atom_1", "atom_2"]].max(axis=1)
     far = (hi - lo != 1) & (table["force_N"] != 0.0)
