@@ -17,7 +17,8 @@ import math
 from pathlib import Path
 
 from analysis import paths, templating
-from analysis.engines.lammps import WALL_FIX, WALL_MAX_TAG, installation
+from analysis.engines.lammps import WALL_FIX, WALL_MAX_TAG, Series, atom_id, installation
+from analysis.errors import EngineError
 from analysis.files import write_text
 from analysis.model import hertz
 from analysis.model.chain import ChainModel
@@ -44,11 +45,6 @@ ELASTIC_MAX_CONTACTS = 1000
 # timing run may leave some out (benchmarks/scale.py measures what they cost), and without
 # "wall_max" it cannot be parsed into a Trajectory.
 EXTRAS = ("wall_max", "energy", "progress")
-
-
-def atom_id(body: int) -> int:
-    """LAMMPS atom id of a body (ids start at 1)."""
-    return body + 1
 
 
 def _law(model: ChainModel, body: int) -> tuple:
@@ -199,16 +195,30 @@ def thermo_context(model: ChainModel, lines: int = ENERGY_LINES,
             "contacts": model.n_bodies - 1, "max_contacts": ELASTIC_MAX_CONTACTS}
 
 
+def atom_ranges(bodies) -> str:
+    """The atom ids of bodies (sorted) as LAMMPS' group ranges: "1:2 9:15 33"."""
+    ids = [atom_id(b) for b in bodies]
+    runs, start = [], 0
+    for i in range(1, len(ids) + 1):
+        if i == len(ids) or ids[i] != ids[i - 1] + 1:
+            runs.append(str(ids[start]) if i - 1 == start else f"{ids[start]}:{ids[i - 1]}")
+            start = i
+    return " ".join(runs)
+
+
 def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None,
-            extras=EXTRAS) -> dict:
+            extras=EXTRAS, series: Series | None = None) -> dict:
     """Everything chain.lmp.j2 and chain.data.j2 need, from the model and the syntax of the
     LAMMPS that will run it (installation.syntax: its version-dependent keywords; None: the
     newest, the wheel's). dumps=False leaves the per-atom and per-contact dumps out, extras
     (a subset of EXTRAS) says which of LAMMPS' own extras the input has (for timing LAMMPS
-    without them: such runs cannot be parsed into a Trajectory)."""
+    without them: such runs cannot be parsed into a Trajectory); series makes it a slim run,
+    whose dumps hold only those bodies and their contacts."""
     unknown = set(extras) - set(EXTRAS)
     if unknown:
         raise ValueError(f"unknown LAMMPS extras {sorted(unknown)}; known: {EXTRAS}")
+    if series is not None and series.n_bodies != model.n_bodies:
+        raise EngineError(f"{series} is not of this model's {model.n_bodies} bodies")
     scene = model.scene
     body_type, types, pairs = _types_context(model)
     names = ["striker"] + [f"bead {b}" for b in range(1, model.n_bodies)]
@@ -237,6 +247,7 @@ def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None,
         "dumps": dumps, "extras": tuple(extras),
         "thermo": thermo_context(model, ENERGY_LINES if "energy" in extras else 1,
                                  PROGRESS_LINES if "progress" in extras else 0),
+        "series": None if series is None else {"ids": atom_ranges(series.bodies)},
         "atoms_dump": paths.ATOMS_DUMP, "contacts_dump": paths.CONTACTS_DUMP,
         "progress_file": paths.LAMMPS_PROGRESS,
         "box": {"xlo": -width, "xhi": width, "ylo": -width, "yhi": width,
@@ -247,11 +258,11 @@ def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None,
 
 
 def render(model: ChainModel, workdir: Path, dumps: bool = True, syntax: dict | None = None,
-           extras=EXTRAS) -> Path:
+           extras=EXTRAS, series: Series | None = None) -> Path:
     """Write the input and data files for the model into workdir, in the syntax of the LAMMPS
-    that will run them (context); return the input's path."""
+    that will run them (context; series: a slim run's); return the input's path."""
     workdir = Path(workdir)
-    ctx = context(model, dumps, syntax, extras)
+    ctx = context(model, dumps, syntax, extras, series)
     write_text(workdir / paths.LAMMPS_DATA, templating.render("chain.data.j2", ctx))
     write_text(workdir / paths.LAMMPS_INPUT, templating.render("chain.lmp.j2", ctx))
     return workdir / paths.LAMMPS_INPUT
