@@ -5,6 +5,10 @@ results/benchmarks/<rule>/<job>.tsv), which Snakemake writes when the job ends: 
 seconds, its CPU seconds and its peak resident memory. This prints, per rule, the jobs, their
 wall and CPU seconds (total and longest job) and the largest peak memory, and the pipeline's
 span: from the first job's start (a file's time less its wall seconds) to the last job's end.
+Snakemake samples a job's process tree (every 0.5 s for its first 30 samples, then every
+30 s), so its CPU seconds miss processes that start and end between two samples: for steps
+that start short-lived processes (the LAMMPS runs of the ensembles and of the accuracy study)
+they are a lower bound, and the wall seconds are the figure to read.
 With --doc it also writes the table into the marked block of that Markdown file
 (docs/performance.md), so that the doc's figures are those of a run, not typed in.
 
@@ -57,10 +61,10 @@ def span_s(table: pd.DataFrame) -> float:
 
 
 def markdown(rules: pd.DataFrame, table: pd.DataFrame) -> str:
-    lines = ["| rule | jobs | wall s (sum) | longest job s | CPU s (sum) | peak memory MB |",
+    lines = ["| rule | jobs | wall s (sum) | longest job s | CPU s sampled (sum) | peak memory MB |",
              "|---|---:|---:|---:|---:|---:|"]
     for rule, r in rules.iterrows():
-        lines.append(f"| {rule} | {r.jobs} | {r.wall_s:.1f} | {r.longest_s:.1f} | "
+        lines.append(f"| {rule} | {int(r.jobs)} | {r.wall_s:.1f} | {r.longest_s:.1f} | "
                      f"{r.cpu_s:.1f} | {r.max_rss_mb:.0f} |")
     total = rules.sum(numeric_only=True)
     ended = datetime.fromtimestamp(table["end"].max()).strftime("%Y-%m-%d %H:%M")

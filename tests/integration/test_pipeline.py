@@ -178,10 +178,11 @@ def test_every_job_leaves_its_benchmark_and_the_summary_counts_them_per_rule(pip
     ran = {row["rule"] for row in pipeline_run.summary} - {"all"}
     assert ran <= set(table["rule"]), f"rules without a benchmark: {ran - set(table['rule'])}"
     rules = pipeline_benchmark.per_rule(table)
-    assert rules.loc["lammps_run", "jobs"] == 1 and (table["wall_s"] > 0).all()
+    lammps_runs = len(list(results.glob("*/lammps/trajectory.h5md")))  # the tiny scene's, the design's
+    assert rules.loc["lammps_run", "jobs"] == lammps_runs and (table["wall_s"] > 0).all()
     # the span, from the first job's start to the last one's end, holds the longest job
     assert table["wall_s"].max() <= pipeline_benchmark.span_s(table)
-    assert "| lammps_run | 1 |" in pipeline_benchmark.markdown(rules, table)
+    assert f"| lammps_run | {lammps_runs} |" in pipeline_benchmark.markdown(rules, table)
 
 
 @pytest.mark.slow
