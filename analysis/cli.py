@@ -456,7 +456,8 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                   "realisations in both engines, and the claims that use them decided on the "
                   "ensembles", scene=False)
     ens.add_argument("--results", default="results", metavar="DIR", help=RESULTS_HELP)
-    scene_names(ens, "scene names (file stems): those whose comparison says chaotic are run")
+    scene_names(ens, "scene names (file stems): those whose reference and perturbed twin part before "
+                "the run's end (analysis.measure.compare.predictability) are run")
     ens.add_argument("--config", default=str(paths.ENSEMBLE_STUDY), metavar="FILE",
                      help="the ensembles' configuration (YAML)")
     ens.add_argument("--out-dir", required=True, metavar="DIR",

@@ -51,7 +51,7 @@ def check(model: ChainModel, traj: Trajectory, start: int = 0) -> None:
     sub = traj.rows(rows)
     finite = _finite(sub, (sub.position_m, sub.velocity_m_s, sub.contact_force_N))
     problems = _finite_problems(sub.time_s, finite) + _overlap_problems(model, sub)
-    if finite.all():
+    if finite.all() and energy_scale(model) > 0:  # no energies computed for a drift never judged
         # Damped contacts: the balance (total + dissipated) where the engine integrates the
         # dissipation, else only a rise of the total (damping can only lower it).
         column = "energy_balance_J" if traj.dissipated_J is not None else "energy_total_J"

@@ -6,7 +6,7 @@ import pytest
 
 from analysis import paths
 from analysis.engines import reference
-from analysis.engines.lammps import dumps, last_step, render, run
+from analysis.engines.lammps import dumps, render, run
 from analysis.errors import EngineError
 from analysis.measure import observables
 from analysis.runner import run_engine
@@ -121,7 +121,7 @@ def test_lammps_log_shows_energy_conserved(make_model, tmp_path):
                                    "v_total", "v_largest_contact"]
     assert len(table) == render.ENERGY_LINES + 1  # steps 0, 10 %, ..., 100 % of the run
     progress = (tmp_path / paths.LAMMPS_PROGRESS).read_text()  # what the progress bar follows
-    assert last_step(progress) == model.scene.run.steps
+    assert run.last_step(progress) == model.scene.run.steps
     assert len(progress.splitlines()) == 1 + render.PROGRESS_LINES + 1  # title, 0, 1 %, ..., 100 %
     signals = observables.signals(model, lmp).set_index(lmp.time_s.round(12))
     at = signals.loc[(table["step"] * model.scene.run.timestep).round(12)]

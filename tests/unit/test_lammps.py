@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from analysis import paths
-from analysis.engines.lammps import Series, dumps, last_step, render, run
+from analysis.engines.lammps import Series, dumps, render, run
 from analysis.errors import EngineError
 from analysis.model import chain, hertz
 from analysis.paths import REPO
@@ -137,9 +137,9 @@ def test_timing_runs_leave_out_the_extras_they_are_not_given(make_model, tmp_pat
 def test_progress_file_gives_its_last_complete_step():
     """run.run follows the progress file while lmp writes it: a title, then a step a line;
     a line still being written is not read."""
-    assert last_step("") is None and last_step("# step (of 400)\n") is None
-    assert last_step("# step (of 400)\n0\n100\n") == 100
-    assert last_step("# step (of 400)\n0\n100\n20") == 100  # '200' half written
+    assert run.last_step("") is None and run.last_step("# step (of 400)\n") is None
+    assert run.last_step("# step (of 400)\n0\n100\n") == 100
+    assert run.last_step("# step (of 400)\n0\n100\n20") == 100  # '200' half written
 
 
 def test_missing_wall_maximum_is_a_clear_error(tmp_path):
@@ -195,7 +195,7 @@ def test_a_slim_run_dumps_only_its_series(make_model, tmp_path):
     assert series.contacts == (0, 3, 4, 5)
     render.render(model, tmp_path, series=series)
     text = (tmp_path / paths.LAMMPS_INPUT).read_text()
-    assert "group           written id 1:2 4:7 9\n" in text
+    assert "group           written id 1 2 4 5 6 7 9\n" in text
     assert " atoms written custom 100 atoms.dump id z vz f_wall[4]\n" in text
     assert "compute         written_force written pair/local force\n" in text
     assert "c_contact_atoms[1] c_contact_atoms[2] c_written_force\n" in text

@@ -28,7 +28,7 @@ import pandas as pd
 from MDAnalysis.coordinates.LAMMPS import DumpReader
 
 from analysis import paths, progress
-from analysis.engines.lammps import WALL_COLUMN, WALL_MAX_TAG, Series, atom_id, spread, thermo_rows
+from analysis.engines.lammps import WALL_COLUMN, WALL_MAX_TAG, Series, atom_id, spread
 from analysis.engines.trajectory import Trajectory
 from analysis.errors import EngineError
 from analysis.model.chain import ChainModel
@@ -100,10 +100,8 @@ def read_contacts(path, on_frame: Callable[[], None] | None = None) -> pd.DataFr
     return pd.DataFrame(rows, columns=["step", "atom_1", "atom_2", "force_N"])
 
 
-def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int,
-                   written: tuple[int, ...] | None = None) -> np.ndarray:
-    """(n_samples, n_contacts) compressive force of contact c = atoms (c+1, c+2); given the
-    contacts written (a slim run's), the others NaN."""
+def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int) -> np.ndarray:
+    """(n_samples, n_contacts) compressive force of contact c = atoms (c+1, c+2)."""
     lo = table[["atom_1", "atom_2"]].min(axis=1)
     hi = table[["atom_1", "atom_2"]].max(axis=1)
     far = (hi - lo != 1) & (table["force_N"] != 0.0)
@@ -113,8 +111,6 @@ def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int,
                           f"{row.step} but are not neighbours in the chain")
     frame = pd.Series(np.arange(steps.size), index=steps)
     out = np.zeros((steps.size, n_bodies - 1))
-    if written is not None:
-        out[:, np.setdiff1d(np.arange(n_bodies - 1), written)] = np.nan
     adjacent = (hi - lo) == 1
     out[frame.loc[table["step"][adjacent]].to_numpy(),
         (lo[adjacent] - 1).to_numpy()] = table["force_N"][adjacent].to_numpy()
@@ -140,8 +136,9 @@ def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float,
     if not np.array_equal(steps, expected):
         raise EngineError(f"{atoms_path}: dumped steps {steps[:3]}...{steps[-1:]} are not "
                           f"0, {run.steps_per_output}, ..., {run.steps}")
-    forces = contact_matrix(table, steps, model.n_bodies,
-                            None if series is None else series.contacts)
+    forces = contact_matrix(table, steps, model.n_bodies)
+    if series is not None:  # the contacts not written NaN, as the bodies
+        forces = spread(forces[:, list(series.contacts)], series.contacts, model.n_bodies - 1)
     return Trajectory(engine="lammps", time_s=steps * run.timestep, position_m=z,
                       velocity_m_s=vz, contact_force_N=forces, wall_force_N=wall,
                       timestep_s=run.timestep, steps=run.steps, wall_clock_s=wall_clock_s,
@@ -182,10 +179,29 @@ def parse(model: ChainModel, workdir: Path, series: Series | None = None) -> Tra
                 wall_clock_s=loop_time(log), wall_max=wall_max, series=series)
 
 
+def _thermo_rows(log_text: str) -> tuple[list[str], list[list[float]]]:
+    """(column names, rows) of the thermo output in a log (templates/chain.lmp.j2's
+    thermo_style: step, time, energies, the largest contact force)."""
+    names, rows, table = [], [], []
+    for line in log_text.splitlines():
+        words = line.split()
+        if words[:1] == ["Step"]:
+            table = [w.lower() for w in words]
+        elif words[:2] == ["Loop", "time"]:
+            table = []
+        elif table and len(words) == len(table):
+            try:  # other lines (fix print's) come between the rows
+                rows.append([float(w) for w in words])
+                names = table
+            except ValueError:
+                pass
+    return names, rows
+
+
 def thermo(log_path: Path) -> pd.DataFrame:
     """The run's thermo table from its log (templates/chain.lmp.j2: step, time, c_kinetic,
     v_elastic, v_potential, v_total (J), v_largest_contact (N))."""
-    names, rows = thermo_rows(Path(log_path).read_text())
+    names, rows = _thermo_rows(Path(log_path).read_text())
     if not rows:
         raise EngineError(f"{log_path}: no thermo output")
     return pd.DataFrame(rows, columns=names)

@@ -195,17 +195,6 @@ def thermo_context(model: ChainModel, lines: int = ENERGY_LINES,
             "contacts": model.n_bodies - 1, "max_contacts": ELASTIC_MAX_CONTACTS}
 
 
-def atom_ranges(bodies) -> str:
-    """The atom ids of bodies (sorted) as LAMMPS' group ranges: "1:2 9:15 33"."""
-    ids = [atom_id(b) for b in bodies]
-    runs, start = [], 0
-    for i in range(1, len(ids) + 1):
-        if i == len(ids) or ids[i] != ids[i - 1] + 1:
-            runs.append(str(ids[start]) if i - 1 == start else f"{ids[start]}:{ids[i - 1]}")
-            start = i
-    return " ".join(runs)
-
-
 def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None,
             extras=EXTRAS, series: Series | None = None) -> dict:
     """Everything chain.lmp.j2 and chain.data.j2 need, from the model and the syntax of the
@@ -247,7 +236,7 @@ def context(model: ChainModel, dumps: bool = True, syntax: dict | None = None,
         "dumps": dumps, "extras": tuple(extras),
         "thermo": thermo_context(model, ENERGY_LINES if "energy" in extras else 1,
                                  PROGRESS_LINES if "progress" in extras else 0),
-        "series": None if series is None else {"ids": atom_ranges(series.bodies)},
+        "series": None if series is None else {"ids": [atom_id(b) for b in series.bodies]},
         "atoms_dump": paths.ATOMS_DUMP, "contacts_dump": paths.CONTACTS_DUMP,
         "progress_file": paths.LAMMPS_PROGRESS,
         "box": {"xlo": -width, "xhi": width, "ylo": -width, "yhi": width,

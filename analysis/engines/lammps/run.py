@@ -19,7 +19,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from analysis import paths
-from analysis.engines.lammps import installation, last_step
+from analysis.engines.lammps import installation
 from analysis.errors import EngineError
 
 
@@ -93,6 +93,15 @@ def _dies_with(driver: int) -> Callable[[], None] | None:
         if os.getppid() != driver:  # the driver died before prctl: nothing would signal
             os._exit(1)
     return preexec
+
+
+def last_step(progress_text: str) -> int | None:
+    """The last step in the progress file (templates/chain.lmp.j2: a title, then the step a
+    line) of a run still being written, from its complete lines; None before the first."""
+    for line in reversed(progress_text[:progress_text.rfind("\n") + 1].splitlines()):
+        if line.strip().isdigit():
+            return int(line)
+    return None
 
 
 FOLLOW_S = 0.5  # how often a running lmp's progress file is read

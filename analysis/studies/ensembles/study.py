@@ -187,23 +187,23 @@ def study(all_scenes: dict, chaotic: set[str], config: dict, lammps=None,
     analysis.runner.lammps_in_scratch); without it, the reference alone."""
     names, used = ensemble_scenes(chaotic, set(all_scenes))
     scenes = {n: all_scenes[n] for n in names}
-    engines = {"reference": (config["realisations"], reference.simulate, workers)}
+    engines = {"reference": (config["realisations"], reference.simulate)}
     if lammps is not None and config["lammps_realisations"]:
         engines["lammps"] = (config["lammps_realisations"],
-                             lambda model: lammps(model, series(model)), workers)
-    results = {e: run(scenes, used, config, e, n, simulate, w,
+                             lambda model: lammps(model, series(model)))
+    results = {e: run(scenes, used, config, e, n, simulate, workers,
                       check=e == "reference" and "lammps" in engines)
-               for e, (n, simulate, w) in engines.items()}
+               for e, (n, simulate) in engines.items()}
     record = {"config": config, "chaotic": sorted(chaotic), "scenes": {}, "claims": {}}
     bands = {}
     for name in names:
         entry = {}
         for engine, (per_scene, _) in results.items():
-            measures = per_scene[name]
-            entry[engine] = {k: {"values": [m[k] for m in measures],
-                                 "quantiles": quantiles([m[k] for m in measures])}
+            found = per_scene[name]
+            entry[engine] = {k: {"values": [m[k] for m in found],
+                                 "quantiles": quantiles([m[k] for m in found])}
                              for k in ("wall_peak_N", "rise_time_s")}
-            bands[name, engine] = {k: band(measures, k) for k in ("wall_envelope_N", "soft_fraction")}
+            bands[name, engine] = {k: band(found, k) for k in ("wall_envelope_N", "soft_fraction")}
         if len(results) == 2:
             entry["same_distribution"] = {
                 k: two_sample(entry["lammps"][k]["values"], entry["reference"][k]["values"])
