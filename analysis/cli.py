@@ -58,7 +58,6 @@ def _use_lmp(args) -> None:
 
 
 def _simulate(args):
-    _use_lmp(args)
     print(json.dumps(steps.simulate(args.scene, args.engine, args.out, max_hours=args.max_hours,
                                     integrator=args.integrator, tolerance=args.tolerance,
                                     signals_only=args.signals_only, keep_dumps=args.keep_dumps,
@@ -68,7 +67,6 @@ def _simulate(args):
 
 
 def _run_both(args):
-    _use_lmp(args)
     from analysis.measure.compare import describe_both
     summary = steps.run(args.scene, args.out, args.timestep, args.duration, args.max_hours,
                         args.tolerance, args.max_output_gb, args.accept_inaccurate)
@@ -86,7 +84,6 @@ def _reference_run(args):
 
 
 def _lammps_run(args):
-    _use_lmp(args)
     print(json.dumps(steps.lammps_run(args.scene, args.out, args.results, args.keep_dumps)))
 
 
@@ -96,12 +93,10 @@ def _integrate(args):
 
 
 def _render(args):
-    _use_lmp(args)
     steps.render(args.scene, args.out, **_run_options(args))
 
 
 def _run_lammps(args):
-    _use_lmp(args)
     steps.run_lammps(args.workdir)
 
 
@@ -132,7 +127,6 @@ def _summary_figures(args):
 
 
 def _ensembles(args):
-    _use_lmp(args)
     steps.ensembles(args.results, args.scenes, args.config, args.out_dir)
 
 
@@ -153,7 +147,6 @@ def _design_rank(args):
 
 
 def _design_ensemble(args):
-    _use_lmp(args)
     steps.design_ensemble(args.scene, args.config, args.loading, args.out)
 
 
@@ -166,7 +159,6 @@ def _report(args):
 
 
 def _accuracy_scene(args):
-    _use_lmp(args)
     steps.accuracy_scene(args.scene, args.config, args.out_csv, args.out_json)
 
 
@@ -563,6 +555,8 @@ def main(argv=None, prog: str = PROG) -> int:
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         paths.check_inputs()
+        if hasattr(args, "lmp"):  # every command that runs LAMMPS takes --lmp (lammps_command)
+            _use_lmp(args)
         args.func(args)
         return 0
     except InputError as exc:

@@ -195,9 +195,10 @@ def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = Fal
     from analysis.engines.lammps import dumps, render, run
     from analysis.measure import health
     steps = model.scene.run.steps
-    render.render(model, workdir, syntax=lammps_installation().syntax, series=series)
+    chosen = lammps_installation()  # once: it reads the installed packages' metadata
+    render.render(model, workdir, syntax=chosen.syntax, series=series)
     with progress.bar(steps, f"lammps {model.scene.name}", "step") as shown:
-        run.run(workdir, on_step=lambda step: shown.update(step - shown.n))
+        run.run(workdir, on_step=lambda step: shown.update(step - shown.n), choice=chosen.choice)
     log = Path(workdir) / paths.LAMMPS_LOG
     progress.note(f"lammps: {model.scene.name}: {steps} steps in {dumps.loop_time(log):.3g} s "
                   f"(its loop time; {log.name} shows the energies and the largest contact force)")

@@ -3,7 +3,8 @@
 For a search over arrangements (issue 12): every chain has its own masses and contact
 stiffnesses, all share the number of bodies, the timestep and the run. Each chain follows
 exactly the arithmetic of the single-chain kernel (analysis.engines.reference, velocity
-Verlet with the same force functions hertz_force and net_force), so its numbers are those of
+Verlet with the same contact force hertz_force and the same net force, g[i+1] - g[i] + body
+force, in the same order), so its numbers are those of
 reference.simulate to the last bit; no trajectory is stored. Per chain the kernel returns
 (indices as in analysis.model.chain; forces in N, times in s):
 
@@ -203,7 +204,7 @@ def simulate(models: list[ChainModel], stop_time_s: float | None = None,
     g = np.zeros((blocks * LANES, n + 1))
     wall0 = np.zeros(blocks * LANES)
     _initial_forces(z, v, g, contact_length, k, k_wall, bottom, wall0)
-    start_forces = g.copy()
+    start_forces = g  # the kernel advances _lanes' copy of it (g is rebound after it)
     tracked = np.zeros((blocks * LANES, 6))
     tracked[:, 0] = wall0  # the peak starts at the wall force at t = 0, as reference's does
     arrival_step = np.full(blocks * LANES, -1.0)  # a step number (exact in a float), -1: none

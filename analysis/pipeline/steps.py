@@ -191,13 +191,13 @@ def _saved(model, traj, folder: Path):
 def _write_run(model, folder, engine_run, lammps=None) -> dict:
     """A pipeline run folder, staged: trajectory.h5md and summary.json (no signals.csv: the
     signals are a function of the trajectory, computed where they are read, see
-    analysis.measure.results.run_signals). engine_run(tmp) gives the trajectory; lammps(),
-    if given, the record of the LAMMPS that ran (runner.lammps_record)."""
+    analysis.measure.results.run_signals). engine_run(tmp) gives the trajectory; lammps, if
+    given, is the record of the LAMMPS that ran (runner.lammps_record)."""
     from analysis.files import staged_dir
     with staged_dir(output_folder(folder)) as tmp:
         traj = engine_run(tmp)
         return write_signals(model, traj, tmp, table=_saved(model, traj, tmp),
-                             signals_file=False, lammps=None if lammps is None else lammps())
+                             signals_file=False, lammps=lammps)
 
 
 def reference_run(scene_path, out, twin_out=None) -> dict:
@@ -230,9 +230,10 @@ def lammps_run(scene_path, out, results=None, keep_dumps: bool = False) -> dict:
     in out/run/, and its dumps with keep_dumps); with results (the root holding the scene's
     reference runs), then the scene's comparison (compare_scene), in the same process."""
     model = runner.checked_model(runner.load_scene(scene_path), "lammps")
+    record = runner.lammps_record()  # refused here, before anything is staged, if unusable
     summary = _write_run(model, out, lambda tmp: runner.run_lammps_engine(model, tmp / "run",
                                                                    keep_dumps=keep_dumps),
-                         runner.lammps_record)
+                         record)
     if results is not None:
         compare_scene(scene_path, results)
     return summary

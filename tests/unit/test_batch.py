@@ -39,7 +39,7 @@ def every_step():
 def test_wall_peak_is_the_single_chain_kernels_to_the_bit(batched, every_step, i):
     model, traj = every_step[SCENES[i]]
     peak, when = observables.step_wall_peak(traj)
-    # exact: the same arithmetic in the same order (reference._forces, net_force, fused kicks)
+    # exact: the same arithmetic in the same order (reference's hertz_force, its net force, fused kicks)
     assert batched.wall_peak_N[i] == peak
     assert batched.wall_peak_time_s[i] == when
     normal = reference.simulate(model_of(SCENES[i]), keep_trajectory=False)

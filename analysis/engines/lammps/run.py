@@ -107,14 +107,15 @@ def last_step(progress_text: str) -> int | None:
 FOLLOW_S = 0.5  # how often a running lmp's progress file is read
 
 
-def run(workdir: Path, ranks: int = 1, on_step: Callable[[int], None] | None = None) -> None:
-    """Run lmp on the work folder's input on ranks MPI ranks; a failure raises EngineError
-    with LAMMPS' ERROR line. on_step(step) is called every FOLLOW_S with the last step in its
-    progress file so far (flushed at each line)."""
+def run(workdir: Path, ranks: int = 1, on_step: Callable[[int], None] | None = None,
+        choice: installation.Choice | None = None) -> None:
+    """Run lmp (choice, else installation.chosen()) on the work folder's input on ranks MPI
+    ranks; a failure raises EngineError with LAMMPS' ERROR line. on_step(step) is called
+    every FOLLOW_S with the last step in its progress file so far (flushed at each line)."""
     workdir = Path(workdir)
     log_path, progress_path = workdir / paths.LAMMPS_LOG, workdir / paths.LAMMPS_PROGRESS
     progress_path.unlink(missing_ok=True)  # a previous run's, until lmp opens its own
-    choice = installation.chosen()
+    choice = choice or installation.chosen()
     cmd = command(ranks, choice)
     env = choice.env
     # Its own process group, ended with the driver: a killed or interrupted simulate must

@@ -1,6 +1,6 @@
 """The design search (issue 12): arrangements evaluated by the batched reference kernel, the
-exhaustive space in batches and simulated annealing in starts, each a job of its own, merged
-into one ranking per loading; the best written as scene files (analysis.studies.design.space).
+exhaustive space in batches and starts (parallel tempering, then a polish), each a job of its
+own, merged into one ranking per loading; the best written as scene files (analysis.studies.design.space).
 
 Evaluation: every candidate's runs (one, or a loading's realisations) are integrated by
 analysis.engines.batch (the single-chain kernel's arithmetic to the bit) and measured by
