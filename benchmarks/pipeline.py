@@ -76,6 +76,9 @@ def markdown(rules: pd.DataFrame, table: pd.DataFrame) -> str:
 
 
 def write_doc(doc: Path, block: str) -> None:
+    if not doc.is_file():
+        sys.exit(f"error: {doc}: no such file; fix: give the Markdown file that holds the table "
+                 "(docs/performance.md)")
     text = doc.read_text()
     pattern = re.compile(rf"{re.escape(BEGIN)}.*?{re.escape(END)}", re.DOTALL)
     if not pattern.search(text):
