@@ -13,6 +13,7 @@ from pathlib import Path
 
 from analysis import paths
 from analysis.errors import InputError
+from analysis import warm
 from analysis.setup.scenes import figure_scenes, load as load_scene
 from analysis.setup.schema import load_validated, validate
 from analysis.studies.design import space as design
@@ -113,6 +114,21 @@ except InputError as error:
 # The HTML report (`snakemake --report`, in `make reproduce`) opens on this page, which the
 # report rule writes: the workflow, the claims table, the cross-code check, provenance.
 report: str(paths.report_page(R))
+
+
+# The jobs' steps run in children of one warm interpreter (analysis.warm), which
+# this process starts when it runs jobs here (not in a dry run, not for a cluster) and stops.
+onstart:
+    if config.get("warm_interpreter", True):
+        warm.start(workflow, paths.log(R, "warm"))
+
+
+onsuccess:
+    warm.stop()
+
+
+onerror:
+    warm.stop()
 
 
 rule all:

@@ -1,7 +1,13 @@
 import os
 import sys
 
-from analysis.cli import main
+from analysis import warm
+
+status = warm.delegate(sys.argv[1:])  # in the pipeline's warm interpreter, if it runs one
+if status is not None:
+    sys.exit(status)
+
+from analysis.cli import main  # noqa: E402  (only where no warm interpreter runs it)
 
 status = main(prog="python -m analysis")
 if status == 130:

@@ -9,6 +9,13 @@ Snakemake samples a job's process tree (every 0.5 s for its first 30 samples, th
 30 s), so its CPU seconds miss processes that start and end between two samples: for steps
 that start short-lived processes (the LAMMPS runs of the ensembles and of the accuracy study)
 they are a lower bound, and the wall seconds are the figure to read.
+A step run in the warm interpreter (analysis.warm) is a child of its server, not of
+the job, so Snakemake samples only the job's client. For those rules the CPU seconds and peak
+memory come from the server's log (results/logs/warm.log): the kernel's accounting of each
+step and of the processes it waited for (lmp included), exact, and its peak resident memory
+with the server's preloaded modules (~200 MB) in it; they are used when the log holds as many
+finished steps of the rule as it has benchmark files (one Snakemake invocation), else the
+sampled figures are kept, marked.
 With --doc it also writes the table into the marked block of that Markdown file
 (docs/performance.md), so that the doc's figures are those of a run, not typed in.
 
@@ -47,11 +54,33 @@ def jobs(results: Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def per_rule(table: pd.DataFrame) -> pd.DataFrame:
+DONE = re.compile(r"^warm: done pid \d+ step (\S+) status (-?\d+) cpu_s (\S+) peak_mb (\S+)$")
+
+
+def warm_steps(results: Path) -> pd.DataFrame:
+    """One row per step the warm interpreter ran (its log): rule, CPU s, peak RSS (MB)."""
+    log = paths.log(results, "warm")
+    rows = []
+    if log.is_file():
+        for line in log.read_text().splitlines():
+            found = DONE.match(line)
+            if found:
+                rows.append({"rule": found[1].replace("-", "_"), "cpu_s": float(found[3]),
+                             "max_rss_mb": float(found[4])})
+    return pd.DataFrame(rows, columns=["rule", "cpu_s", "max_rss_mb"])
+
+
+def per_rule(table: pd.DataFrame, warm: pd.DataFrame) -> pd.DataFrame:
+    """Per rule: jobs, wall (sum, longest), CPU (sum), peak memory, and where the last two
+    come from ("warm": the warm interpreter's log; "sampled": Snakemake's)."""
     grouped = table.groupby("rule")
     out = pd.DataFrame({"jobs": grouped.size(), "wall_s": grouped["wall_s"].sum(),
                         "longest_s": grouped["wall_s"].max(), "cpu_s": grouped["cpu_s"].sum(),
-                        "max_rss_mb": grouped["max_rss_mb"].max()})
+                        "max_rss_mb": grouped["max_rss_mb"].max(), "source": "sampled"})
+    for rule, steps in warm.groupby("rule"):
+        if rule in out.index and len(steps) == out.at[rule, "jobs"]:
+            out.loc[rule, ["cpu_s", "max_rss_mb", "source"]] = (
+                steps["cpu_s"].sum(), steps["max_rss_mb"].max(), "warm")
     return out.sort_values("wall_s", ascending=False)
 
 
@@ -61,15 +90,21 @@ def span_s(table: pd.DataFrame) -> float:
 
 
 def markdown(rules: pd.DataFrame, table: pd.DataFrame) -> str:
-    lines = ["| rule | jobs | wall s (sum) | longest job s | CPU s sampled (sum) | peak memory MB |",
+    lines = ["| rule | jobs | wall s (sum) | longest job s | CPU s (sum) | peak memory MB |",
              "|---|---:|---:|---:|---:|---:|"]
     for rule, r in rules.iterrows():
+        mark = "" if r.source == "warm" else "*"
         lines.append(f"| {rule} | {int(r.jobs)} | {r.wall_s:.1f} | {r.longest_s:.1f} | "
-                     f"{r.cpu_s:.1f} | {r.max_rss_mb:.0f} |")
+                     f"{r.cpu_s:.1f}{mark} | {r.max_rss_mb:.0f}{mark} |")
     total = rules.sum(numeric_only=True)
     ended = datetime.fromtimestamp(table["end"].max()).strftime("%Y-%m-%d %H:%M")
     lines.append(f"| all | {int(total.jobs)} | {total.wall_s:.1f} | | {total.cpu_s:.1f} | |")
     lines.append("")
+    if (rules.source == "sampled").any():
+        lines.append("\\* Snakemake's sampled CPU seconds (a lower bound: processes that start "
+                     "and end between two samples are missed) and peak memory; the others are "
+                     "the warm interpreter's exact accounting of each step (results/logs/warm.log).")
+        lines.append("")
     lines.append(f"The pipeline's span, first job's start to last job's end: "
                  f"{span_s(table):.0f} s (run ending {ended}).")
     return "\n".join(lines)
@@ -94,7 +129,7 @@ def main() -> None:
                         "marked block")
     args = parser.parse_args()
     table = jobs(args.results)
-    block = markdown(per_rule(table), table)
+    block = markdown(per_rule(table, warm_steps(args.results)), table)
     print(block)
     if args.doc:
         write_doc(args.doc, block)

@@ -47,6 +47,19 @@ def lammps_steps(n_beads: int) -> int:
     return max(100, min(100_000, round(1e7 / n_beads / 100) * 100))
 
 
+# A step on 2 MPI ranks costs at least ~40 us on this machine (MPICH's exchange between the
+# ranks, whatever the chain's length): the 2-rank runs take at most this many steps, about a
+# second of their loop, where the 1-rank count would take several.
+TWO_RANK_STEPS = 20_000
+
+
+def dump_frames(n_beads: int) -> int:
+    """Dump frames in section 3's loop: 10, fewer past 30 000 beads (at most 3e5 body-frames,
+    at least 3: reading a frame back costs ~14 us a body, so 10 frames of 100 000 beads would
+    take 14 s to read for the same per-frame figure)."""
+    return max(3, min(10, 300_000 // n_beads))
+
+
 def reference_steps(n_beads: int) -> int:
     """About 1e8 body-steps (~0.4 s of the reference's loop), between 1000 and 1e6 steps."""
     return max(1000, min(1_000_000, round(1e8 / n_beads / 1000) * 1000))
@@ -142,7 +155,8 @@ def against_size(sizes, repeats: int, rows: list) -> dict:
             scaling.uniform_chain(n, reference_steps(n))), repeats)
         scene = scaling.uniform_chain(n, lammps_steps(n))
         one = lammps(scene, repeats, dumps=False)
-        two = lammps(scene, repeats, dumps=False, ranks=2)
+        two = lammps(scaling.uniform_chain(n, min(lammps_steps(n), TWO_RANK_STEPS)), repeats,
+                     dumps=False, ranks=2)
         bare[n] = one
         for cost in (ref, one, two):
             rows.append({"section": "size", **cost.row()})
@@ -164,14 +178,15 @@ def against_size(sizes, repeats: int, rows: list) -> dict:
 
 
 def dump_cost(sizes, repeats: int, bare: dict, rows: list) -> None:
-    print("\n3. What a dump costs per output interval (LAMMPS, 1 rank, 10 frames in the loop)")
+    print("\n3. What a dump costs per output interval (LAMMPS, 1 rank, 10 frames in the loop, "
+          "fewer past 30 000 beads: dump_frames)")
     print(f"   {'N':>7s} {'every':>7s} {'write/frame':>12s} {'per body':>9s} {'of loop':>8s} "
           f"{'bytes/frame':>12s} {'per body':>9s} {'read/frame':>11s} {'per body':>9s}")
     for n in sizes:
-        steps = bare[n].steps
-        every = steps // 10
+        every = bare[n].steps // dump_frames(n)
         # without the thermo's energy rows, which LAMMPS also counts as Output
-        cost = lammps(scaling.uniform_chain(n, steps, output_every=every), repeats, parse=True,
+        cost = lammps(scaling.uniform_chain(n, every * dump_frames(n), output_every=every),
+                      repeats, parse=True,
                       extras=[e for e in render.EXTRAS if e != "energy"])
         rows.append({"section": "dumps", **cost.row()})
         frames = cost.outputs   # step 0 (written in the set-up) included

@@ -17,3 +17,7 @@ keep_dumps: false
 # The LAMMPS to run (default: the lammps wheel's lmp in .venv/): a command line, which may
 # start with its MPI launcher; --lmp and GRANULAR_CONTAINERS_LMP take precedence (docs/formats.md).
 # lammps: {command: "mpirun -np 4 /opt/lammps/bin/lmp"}
+# Each job's step runs in a child forked from one warm Python process that has imported the
+# scientific stack once (analysis.warm: local execution only), not in a fresh Python
+# that imports it again (2-3 s of CPU a job); false runs every step in a fresh process.
+warm_interpreter: true

@@ -6,9 +6,9 @@ is what that process can execute:
 - the entry point (analysis/__main__.py, cli.py) and what they import at module level;
 - the step's function, and every function it reaches, followed name by name through the
   modules whose functions import what they use in their own bodies (``BY_FUNCTION``: cli,
-  the steps and the run layer). A name in a function means what it is bound to there: a
-  parameter or local variable is nothing, a local import is that import, else the module's
-  own function of that name or its module-level import. So a local variable ``ensembles``
+  the steps, the run layer and the warm interpreter). A name in a function means what it is
+  bound to there: a parameter or local variable is nothing, a local import is that import,
+  else the module's own function of that name or its module-level import. So a local variable ``ensembles``
   or a module imported as ``design`` is never taken for the step of that name;
 - every other project module reached, whole: its imports anywhere in its file (function-level
   ones included, so the closure errs on the side of rerunning), with the packages that hold
@@ -30,8 +30,10 @@ from analysis.files import write_json
 PACKAGE = "analysis"
 STEPS = "analysis.pipeline.steps"
 ENTRY = ("analysis.__main__", "analysis.cli")
-# Modules whose functions import what they use in their bodies: followed function by function.
-BY_FUNCTION = frozenset({"analysis.cli", STEPS, "analysis.runner"})
+# Modules whose functions import what they use in their bodies: followed function by function
+# (the warm interpreter's client, which __main__ imports, reaches no project module; its
+# server's preload does not run in a step).
+BY_FUNCTION = frozenset({"analysis.cli", STEPS, "analysis.runner", "analysis.warm"})
 
 # Files a module reads as part of its logic: editing one is editing the code.
 DATA = {

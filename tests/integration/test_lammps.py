@@ -9,6 +9,7 @@ from analysis.engines import reference
 from analysis.engines.lammps import dumps, render, run
 from analysis.errors import EngineError
 from analysis.measure import observables
+from analysis.model import chain
 from analysis.runner import run_engine
 from tests.helpers import analytic, two_sphere_collision
 from tests.unit.test_lammps import _stiffened
@@ -219,3 +220,19 @@ def test_a_slim_run_writes_the_full_runs_numbers_of_its_series(tmp_path):
     assert slim.wall_force_N.max() > 0  # the pulse has reached the wall within the 1 ms
     np.testing.assert_equal(study.measures({scene.name: model}, {scene.name: slim}, [], "lammps"),
                             study.measures({scene.name: model}, {scene.name: full}, [], "lammps"))
+
+
+@pytest.mark.lammps
+def test_a_slim_run_of_every_body_is_the_full_run(tmp_path):
+    """Series.whole (the accuracy study's LAMMPS runs): every series written slim and read
+    with numpy is the full dumps' read with MDAnalysis, bit for bit (the same run, doubles at
+    %.17g in both), none NaN."""
+    from analysis.engines.lammps import Series
+    from analysis.runner import load_scene
+    model = chain.build(load_scene(paths.scene_file("double_container_solitary"), duration=5e-4))
+    full = run_engine(model, "lammps", tmp_path / "full")
+    slim = run_engine(model, "lammps", tmp_path / "slim", series=Series.whole(model.n_bodies))
+    for name in ("time_s", "position_m", "velocity_m_s", "contact_force_N", "wall_force_N",
+                 "wall_force_max_N", "wall_force_max_time_s"):
+        np.testing.assert_array_equal(getattr(slim, name), getattr(full, name), err_msg=name)
+    assert not np.isnan(slim.position_m).any()

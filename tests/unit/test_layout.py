@@ -10,7 +10,7 @@ ROOMS = ["setup", "model", "engines", "measure", "runner", "plots", "paper", "st
          "pipeline"]  # in the order data flows
 # importable anywhere; they import only base modules
 BASE = {"captions", "errors", "files", "paths", "progress", "provenance", "templating"}
-ENTRY = {"__main__", "cli", "api"}                 # the front doors: may import anything
+ENTRY = {"__main__", "cli", "api", "warm"}         # the front doors: may import anything
 
 
 def modules():

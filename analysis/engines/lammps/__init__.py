@@ -39,6 +39,13 @@ class Series:
             raise EngineError(f"a slim run writes bodies 0 to {self.n_bodies - 1}, not {chosen}")
         object.__setattr__(self, "bodies", tuple(chosen))
 
+    @classmethod
+    def whole(cls, n_bodies: int) -> "Series":
+        """Every body and contact, in the slim dumps' formats: the full dumps' numbers (bit
+        for bit) at a fraction of their cost to write and read, for a consumer that reads a
+        run's series and nothing else of its dumps (the accuracy study's LAMMPS runs)."""
+        return cls(tuple(range(n_bodies)), n_bodies)
+
     @property
     def contacts(self) -> tuple[int, ...]:
         """The contacts written: contact c joins bodies c and c + 1, both written."""

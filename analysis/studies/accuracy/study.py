@@ -14,6 +14,7 @@ import pandas as pd
 
 from analysis import runner
 from analysis.engines import adaptive, reference
+from analysis.engines.lammps import Series
 from analysis.errors import EngineError, InputError
 from analysis.measure import accuracy, observables
 from analysis.model import chain
@@ -72,14 +73,16 @@ def study_duration(scene, config) -> tuple[float, float | None]:
 
 def _run(model, engine: str, integrator: str, tolerance=None):
     """One run without the guards (the study looks for the breakdown); None if the engine
-    failed, with its error text."""
+    failed, with its error text. LAMMPS writes every series slim (Series.whole): the study
+    reads the series alone, which the slim dumps give bit for bit, read without MDAnalysis."""
     try:
         if integrator == "adaptive":
             return adaptive.simulate(model, rtol=tolerance), ""
         if engine == "reference":
             return reference.simulate(model, integrator=integrator), ""
-        with tempfile.TemporaryDirectory() as workdir:
-            return runner.run_lammps_engine(model, workdir, check=False), ""
+        with tempfile.TemporaryDirectory() as workdir:  # every series, written slim
+            return runner.run_lammps_engine(model, workdir, check=False,
+                                            series=Series.whole(model.n_bodies)), ""
     except EngineError as exc:
         return None, str(exc)
 
