@@ -289,8 +289,8 @@ def start(workflow, log) -> None:
     global _server
     import subprocess
     import tempfile
-    if not workflow.local_exec or os.environ.get(VARIABLE):
-        return
+    if not workflow.local_exec or os.environ.get(VARIABLE) or os.environ.get(RECORD_MODULES):
+        return  # a cluster's jobs, a server already named, or no client would use it
     folder = tempfile.mkdtemp(prefix="granular-warm-")
     address = os.path.join(folder, "socket")
     os.makedirs(os.path.dirname(str(log)), exist_ok=True)

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.engines.trajectory import Trajectory
-from analysis.measure import observables
+from analysis.measure import metrics, observables
 from analysis.model.chain import ChainModel
 
 BROKEN = 1.0  # a run whose wall-peak or energy error reaches 100 % has broken down
@@ -65,7 +65,7 @@ def signals_error(model: ChainModel, table: pd.DataFrame, converged: pd.DataFram
     shared = run.index.intersection(exact.index)
     a = _dynamic_forces(model, run.loc[shared])
     b = _dynamic_forces(model, exact.loc[shared])
-    return float(np.linalg.norm(a - b) / np.linalg.norm(b))
+    return metrics.norm(a - b) / metrics.norm(b)
 
 
 def energy_error(model: ChainModel, table: pd.DataFrame) -> float:

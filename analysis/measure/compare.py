@@ -23,8 +23,8 @@ def relative_l2(a: np.ndarray, b: np.ndarray) -> float:
     """||a - b|| / ||b|| on the dynamic parts (static load removed), so that the static
     offset does not dilute the difference."""
     da, db = metrics.dynamic(a), metrics.dynamic(b)
-    norm = np.linalg.norm(db)
-    return float(np.linalg.norm(da - db) / norm) if norm > 0 else float(np.linalg.norm(da))
+    norm = metrics.norm(db)
+    return metrics.norm(da - db) / norm if norm > 0 else metrics.norm(da)
 
 
 def force_columns(table: pd.DataFrame) -> list[str]:

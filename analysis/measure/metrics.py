@@ -5,9 +5,18 @@ Every function takes sampled series (time in s, force in N, energy in J) and wor
 report quotes the docstrings of these functions as the methods under its table.
 """
 
+import math
+
 import numpy as np
 
 PULSE_LEVEL = 0.1  # fraction of a pulse's peak that bounds it (arrival, width, train)
+
+
+def norm(x: np.ndarray) -> float:
+    """The L2 norm of all of x's values, its sum of squares exactly rounded (math.fsum): the
+    same bits whatever the array's place in memory (numpy's vectorised sums, and BLAS, round
+    differently with its alignment, in the last bits)."""
+    return math.sqrt(math.fsum(np.square(np.asarray(x, dtype=float)).ravel().tolist()))
 
 
 def dynamic(force: np.ndarray) -> np.ndarray:

@@ -157,3 +157,32 @@ def test_without_a_usable_server_the_command_runs_in_its_own_process(server, tmp
                               "prefix": "/another/python"}).encode()
         sock.sendall(len(request).to_bytes(4, "big") + request)
         assert sock.recv(4) == (0).to_bytes(4, "big")  # refused: run it yourself
+
+
+def test_the_snakefiles_hooks_start_and_stop_a_server(tmp_path, monkeypatch):
+    """start (onstart: local jobs only) names a serving socket in the environment the jobs
+    inherit; stop (onsuccess, onerror) ends the server and removes its socket."""
+    from types import SimpleNamespace
+    monkeypatch.delenv(warm.VARIABLE, raising=False)
+    monkeypatch.delenv(warm.RECORD_MODULES, raising=False)
+    log = tmp_path / "warm.log"
+    warm.start(SimpleNamespace(local_exec=False), log)
+    assert warm.VARIABLE not in os.environ and not log.exists()  # a cluster's jobs
+    warm.start(SimpleNamespace(local_exec=True), log)
+    address = os.environ[warm.VARIABLE]
+    try:
+        done = _run(["reference-run", SCENE, "--out", str(tmp_path / "r"), "--twin-out",
+                     str(tmp_path / "t")], address)
+        assert done.returncode == 0, done.stderr
+        assert _wait_done(log, str(tmp_path / "r")), log.read_text()  # through the server
+    finally:
+        warm.stop()
+    assert warm.VARIABLE not in os.environ and not os.path.exists(address)
+
+
+def test_the_preloaded_modules_exist():
+    """Each module the server preloads imports (a renamed one would be skipped silently,
+    leaving its import to every step)."""
+    import importlib
+    for name in warm.PRELOAD:
+        importlib.import_module(name)

@@ -98,3 +98,17 @@ def test_energy_held_by_any_beads_is_counted_as_a_sections(make_model):
     total = sum(energies[f"energy_{s.label}_J"] for s in model.sections)
     # The same terms summed in another order: round-off of ~1e-16 of the striker's energy.
     np.testing.assert_allclose(whole, total, rtol=0, atol=1e-12 * model.striker_energy())
+
+
+def test_the_norm_is_exact_and_the_same_wherever_the_array_lies():
+    """metrics.norm: 3-4-12 gives 13 exactly, and the same values at another place in memory
+    (a view one double further into a buffer) give the same bits, which numpy's vectorised
+    sum does not promise."""
+    norm = metrics.norm
+    assert norm(np.array([[3.0, 4.0], [12.0, 0.0]])) == 13.0
+    values = np.random.default_rng(7).normal(size=4097) * 1e3
+    buffer = np.empty(values.size + 1)
+    shifted = buffer[1:]
+    shifted[:] = values
+    assert norm(shifted) == norm(values.copy())
+    assert norm(values) == pytest.approx(np.linalg.norm(values), rel=1e-15)  # both near exact
