@@ -11,9 +11,8 @@ import re
 import sys
 from pathlib import Path
 
-from analysis import paths
+from analysis import paths, warm
 from analysis.errors import InputError
-from analysis import warm
 from analysis.setup.scenes import figure_scenes, load as load_scene
 from analysis.setup.schema import load_validated, validate
 from analysis.studies.design import space as design
