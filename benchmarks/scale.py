@@ -11,8 +11,9 @@ Prints, in one run:
    time per step and per body-step, set-up time, peak memory;
 3. what dumping costs per output interval in LAMMPS: loop time and bytes per dump frame,
    and the time to read a frame back into a Trajectory.
-Step counts shrink as N grows (each run's loop is about a second); the whole benchmark
-takes one to two minutes. Timings on a shared 2-core machine are noisy (another job may
+Step counts shrink as N grows (each run's loop is about a second; the 2-rank runs take at
+most TWO_RANK_STEPS, the dump runs fewer frames past 30 000 beads: dump_frames); the whole
+benchmark takes about a minute. Timings on a shared 2-core machine are noisy (another job may
 hold a core): each figure is the smallest of --repeats runs.
 
 LAMMPS is always the lammps wheel's (its MPICH runs the 2-rank column): a command of the
