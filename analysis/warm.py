@@ -37,6 +37,7 @@ VARIABLE = "GRANULAR_CONTAINERS_WARM"  # the socket's path, for the jobs
 RECORD_MODULES = "ANALYSIS_RECORD_MODULES"  # analysis.cli's: the step must run fresh
 _INT = struct.Struct("!i")
 FORWARDED = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
+BIND_TIMEOUT_S = 10.0  # start waits this long at most for the server's socket
 LOST = 1  # the exit status when the child ended without sending one (killed)
 
 
@@ -299,6 +300,11 @@ def start(workflow, log) -> None:
             [sys.executable, "-m", "analysis.warm", address, str(os.getpid())],
             stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
             start_new_session=True)
+    # The server binds its socket before it preloads (well under a second): the first jobs
+    # then wait in its backlog instead of finding no socket and running cold.
+    until = time.monotonic() + BIND_TIMEOUT_S
+    while not os.path.exists(address) and _server.poll() is None and time.monotonic() < until:
+        time.sleep(0.02)
     os.environ[VARIABLE] = address
 
 

@@ -13,6 +13,7 @@ from subprocess import CompletedProcess
 import pytest
 import yaml
 
+from analysis import paths
 from analysis.paths import REPO
 from analysis.pipeline.dependencies import module_file
 from tests.helpers import snakemake
@@ -30,7 +31,6 @@ N_SCENES = len(list((REPO / "inputs/scenes").glob("*.yaml")))
 def _runs_planned() -> int:
     """The scenes a full plan runs: the paper's, and the design study's written scenes when
     its results exist (the report then has a design section, so the plan includes them)."""
-    from analysis import paths
     from analysis.studies.design import space as design
     if not (paths.design_dir(REPO / "results") / "design.json").is_file():
         return N_SCENES
@@ -177,12 +177,36 @@ def test_every_job_leaves_its_benchmark_and_the_summary_counts_them_per_rule(pip
     table = pipeline_benchmark.jobs(results)
     ran = {row["rule"] for row in pipeline_run.summary} - {"all"}
     assert ran <= set(table["rule"]), f"rules without a benchmark: {ran - set(table['rule'])}"
-    rules = pipeline_benchmark.per_rule(table)
+    rules = pipeline_benchmark.per_rule(table, pipeline_benchmark.warm_steps(results))
+    assert (rules["source"] == "sampled").all()  # no warm server here: modules are recorded
     lammps_runs = len(list(results.glob("*/lammps/trajectory.h5md")))  # the tiny scene's, the design's
     assert rules.loc["lammps_run", "jobs"] == lammps_runs and (table["wall_s"] > 0).all()
     # the span, from the first job's start to the last one's end, holds the longest job
     assert table["wall_s"].max() <= pipeline_benchmark.span_s(table)
     assert f"| lammps_run | {lammps_runs} |" in pipeline_benchmark.markdown(rules, table)
+
+
+def test_the_summary_takes_cpu_and_memory_from_the_warm_log_when_it_holds_every_job(tmp_path):
+    """A rule whose every job the warm interpreter's log lists gets its exact CPU seconds and
+    peak memory from there; one it lists fewer times (an earlier invocation's jobs) keeps
+    Snakemake's sampled figures, marked in the table."""
+    import pandas as pd
+    table = pd.DataFrame([
+        {"rule": "reference_run", "job": "a", "wall_s": 1.0, "cpu_s": 0.1, "max_rss_mb": 14.0, "end": 10.0},
+        {"rule": "reference_run", "job": "b", "wall_s": 1.0, "cpu_s": 0.1, "max_rss_mb": 14.0, "end": 11.0},
+        {"rule": "lammps_run", "job": "a", "wall_s": 5.0, "cpu_s": 0.2, "max_rss_mb": 15.0, "end": 16.0}])
+    log = paths.log(tmp_path, "warm")
+    log.parent.mkdir(parents=True)
+    log.write_text("warm: serving on /x for pid 1\n"
+                   "warm: done pid 2 step reference-run status 0 cpu_s 0.250 peak_mb 210.0\n"
+                   "warm: done pid 3 step reference-run status 0 cpu_s 0.500 peak_mb 212.5\n")
+    rules = pipeline_benchmark.per_rule(table, pipeline_benchmark.warm_steps(tmp_path))
+    assert rules.loc["reference_run", ["cpu_s", "max_rss_mb", "source"]].tolist() == [
+        0.75, 212.5, "warm"]
+    assert rules.loc["lammps_run", ["cpu_s", "source"]].tolist() == [0.2, "sampled"]
+    text = pipeline_benchmark.markdown(rules, table)
+    assert "| reference_run | 2 | 2.0 | 1.0 | 0.8 | 212 |" in text  # exact: no mark
+    assert "| lammps_run | 1 | 5.0 | 5.0 | 0.2* | 15* |" in text
 
 
 @pytest.mark.slow
