@@ -247,6 +247,33 @@ def test_a_slim_run_reads_back_its_series_exactly_and_nan_elsewhere(make_model, 
         dumps.read_written_atoms(other, series, True)
 
 
+def test_the_contact_dump_reads_its_frames_rows_and_refuses_a_cut_one(tmp_path):
+    """dumps.read_contacts: frames of 2, 0 and 1 entries, rows in LAMMPS' own order (unsorted,
+    a trailing space), back as (step, atom_1, atom_2, force_N) exactly (%.17g round-trips a
+    double); a file cut inside a frame, or its header, is one line naming the file."""
+    box = "ITEM: BOX BOUNDS ff ff mm\n-1 1\n-1 1\n-1 1\n"
+    frames = [(0, [(3, 2, 0.1), (2, 1, 1 / 3)]), (10, []), (20, [(4, 3, 2.5e-300)])]
+    text = "".join(
+        f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ENTRIES\n{len(rows)}\n{box}"
+        "ITEM: ENTRIES c_contact_atoms[1] c_contact_atoms[2] c_contact_force\n"
+        + "".join(f"{a} {b} {f:.17g} \n" for a, b, f in rows) for step, rows in frames)
+    path = tmp_path / "contacts.dump"
+    path.write_text(text)
+    table = dumps.read_contacts(path)
+    assert table.values.tolist() == [[0, 3, 2, 0.1], [0, 2, 1, 1 / 3], [20, 4, 3, 2.5e-300]]
+    assert table[["step", "atom_1", "atom_2"]].dtypes.map(lambda d: d.kind == "i").all()
+    cut = tmp_path / "cut.dump"
+    cut.write_text(text[: text.rindex("4 3")])  # the last frame's row missing
+    with pytest.raises(EngineError, match="cut.dump: its last frame ends before its 1 entries"):
+        dumps.read_contacts(cut)
+    cut.write_text(text.replace("\n2 1 ", "\n2 x "))  # a row that is not numbers
+    with pytest.raises(EngineError, match="cut.dump: text that is not numbers where its frames"):
+        dumps.read_contacts(cut)
+    cut.write_text(text[: text.index("ITEM: BOX")])  # the first frame's header cut
+    with pytest.raises(EngineError, match="cut.dump: not the frames of a LAMMPS 'dump local'"):
+        dumps.read_contacts(cut)
+
+
 def test_a_slim_run_is_checked_on_what_it_wrote_and_its_thermo_energy(make_model):
     """health.check_written: the written series finite, and LAMMPS' own total energy (the
     thermo's v_total, every body) within the drift bound; the NaN series are not written,

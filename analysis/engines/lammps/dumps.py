@@ -6,7 +6,8 @@
   float64; the wall's force on the bottom bead (fix wall/gran ... contacts, column 4 = fz)
   likewise. ``convert_units=False``: the dump is in SI and MDAnalysis must not rescale it.
 - The per-contact dump (compute pair/local force + property/local patom1 patom2, dump
-  local) is read with pandas. Its rows are unordered; they are joined on the atom ids.
+  local): each frame's rows found from its header, all parsed at once by numpy into a pandas
+  table. Its rows are unordered; they are joined on the atom ids.
   Contact c joins atoms c+1 and c+2 (bodies c and c+1); a contact not listed carries 0.
 - The wall force's running maximum over every step, and its step, are in the log: the wall
   block (templates/effects/wall.lmp.j2) tracks them inside the run and prints them at its
@@ -70,7 +71,7 @@ def read_written_atoms(path, series: Series, has_wall: bool):
     if (frames is None or not frames.size or any(frames[:, 0] != "ITEM: TIMESTEP")
             or any(frames[:, 3] != str(rows))):
         raise EngineError(f"{path}: not frames of the {rows} atoms the slim run writes")
-    table = np.array(" ".join(frames[:, ATOMS_HEADER:].ravel()).split(), dtype=float)
+    table = _numbers(path, frames[:, ATOMS_HEADER:].ravel(), frames.shape[0] * rows * columns)
     table = table.reshape(len(frames), rows, columns)
     ids = [atom_id(b) for b in series.bodies]
     if not (table[:, :, 0] == ids).all():
@@ -80,24 +81,40 @@ def read_written_atoms(path, series: Series, has_wall: bool):
     return frames[:, 1].astype(int), z, vz, wall
 
 
-def read_contacts(path, on_frame: Callable[[], None] | None = None) -> pd.DataFrame:
-    """Long table (step, atom_1, atom_2, force_N) of a 'dump local' file; on_frame() after
-    each frame."""
-    rows, step, count = [], None, 0
-    with open(path) as fh:
-        lines = iter(fh)
-        for line in lines:
-            if line.startswith("ITEM: TIMESTEP"):
-                step = int(next(lines))
-            elif line.startswith("ITEM: NUMBER OF ENTRIES"):
-                count = int(next(lines))
-            elif line.startswith("ITEM: ENTRIES"):
-                for _ in range(count):
-                    a, b, force = next(lines).split()
-                    rows.append((step, int(a), int(b), float(force)))
-                if on_frame is not None:
-                    on_frame()
-    return pd.DataFrame(rows, columns=["step", "atom_1", "atom_2", "force_N"])
+LOCAL_HEADER = 9  # lines before a frame's rows in a 'dump local' file: ITEM: TIMESTEP ... ITEM: ENTRIES
+
+
+def _numbers(path, lines, count: int) -> np.ndarray:
+    """The count numbers of these lines (whitespace-separated), parsed in C by numpy
+    (strtod: every %.17g double back bit for bit); EngineError unless they are count numbers."""
+    try:
+        values = np.fromstring(" ".join(lines), dtype=float, sep=" ")
+    except ValueError:  # text that is not a number
+        values = None
+    if values is None or values.size != count:
+        found = "text that is not numbers" if values is None else f"{values.size} numbers"
+        raise EngineError(f"{path}: {found} where its frames hold {count} numbers")
+    return values
+
+
+def read_contacts(path) -> pd.DataFrame:
+    """Long table (step, atom_1, atom_2, force_N) of a 'dump local' file, each frame's rows
+    found from its header (its step and number of entries) and all parsed at once."""
+    lines = np.array(Path(path).read_text().splitlines(), dtype=object)
+    starts = np.flatnonzero(lines == "ITEM: TIMESTEP")
+    heads = starts + LOCAL_HEADER - 1
+    if (not starts.size or heads[-1] >= lines.size
+            or any(lines[starts + 2] != "ITEM: NUMBER OF ENTRIES")
+            or not all(line.startswith("ITEM: ENTRIES") for line in lines[heads])):
+        raise EngineError(f"{path}: not the frames of a LAMMPS 'dump local' file")
+    steps, counts = lines[starts + 1].astype(int), lines[starts + 3].astype(int)
+    before = np.cumsum(counts) - counts  # the rows of the frames before each
+    rows = np.repeat(heads + 1 - before, counts) + np.arange(counts.sum())
+    if rows.size and rows[-1] >= lines.size:
+        raise EngineError(f"{path}: its last frame ends before its {counts[-1]} entries")
+    values = _numbers(path, lines[rows], 3 * counts.sum()).reshape(-1, 3)
+    return pd.DataFrame({"step": np.repeat(steps, counts), "atom_1": values[:, 0].astype(int),
+                         "atom_2": values[:, 1].astype(int), "force_N": values[:, 2]})
 
 
 def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int) -> np.ndarray:
@@ -131,7 +148,8 @@ def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float,
         else:
             steps, z, vz, wall = read_written_atoms(atoms_path, series, has_wall)
             shown.update(frames)
-        table = read_contacts(contacts_path, shown.update)
+        table = read_contacts(contacts_path)
+        shown.update(frames)
     expected = np.arange(0, run.steps + 1, run.steps_per_output)
     if not np.array_equal(steps, expected):
         raise EngineError(f"{atoms_path}: dumped steps {steps[:3]}...{steps[-1:]} are not "
