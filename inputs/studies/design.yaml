@@ -34,22 +34,34 @@ loadings:
     base_scene: double_container_solitary   # striker, drop height, gravity, wall, timestep
     window: {stop_time: 1.0e-2}
     # (a) Every arrangement of at most max_blocks blocks (runs of one material), in jobs of
-    # `batch` candidates: 9661 of at most 6 blocks (57 541 of at most 7: about 11 min more of
-    # one core at ~85 candidates/s).
-    exhaustive: {max_blocks: 6, batch: 2000}
+    # `batch` candidates: 57 541 of at most 7 blocks, about 6.6 min of one core at ~145
+    # candidates/s (measured, issue 22). The best of them has 6 blocks, P2-S18-P1-S3-P7-S1,
+    # 0.670 N (0.30 x the double container): no arrangement of at most 7 blocks is lower,
+    # so the good ones the starts find (8-10 blocks) lie outside it.
+    exhaustive: {max_blocks: 7, batch: 2000}
     # (b) Independent starts over all bead orders (one job each; seeds seed, seed+1, ...):
     # parallel tempering of `replicas` replicas at temperatures (on the logarithm of the
     # objective) geometric from initial to final, `sweeps` sweeps of one move per replica and
-    # exchanges between neighbouring temperatures; then, with polish, steepest descent from
-    # the start's best over every order one move away, until none is better.
+    # exchanges between neighbouring temperatures; with block_moves, a whole block moved to
+    # another place is a fourth kind of move. Then, with polish, steepest descent from the
+    # start's best over every order one move away, and with block_moves every order one block
+    # move away too (a variable-neighbourhood descent), until none is better.
     annealing:
       starts: 8
-      replicas: 8
-      sweeps: 1000
+      replicas: 12
+      # the 7 of 8 starts that end within 1 % of the best first met their end at sweeps
+      # 186-1935 (with 1000 sweeps, 3 of 8 ended within 1 %; issue 22)
+      sweeps: 3000
       seed: 1
-      # the good local minima differ by 1-7 % (log 0.01-0.07): the ladder spans that scale
-      temperature: {initial: 0.06, final: 0.002}
+      # the ladder matched to the moves' sizes: from the 300 best arrangements the previous
+      # search met (8 replicas at 0.06-0.002), one move raises the log wall peak by 0.38 at
+      # the median (0.075 at the 10th percentile), so the hottest replica here takes a typical
+      # move (exp(-0.38/0.4) ~ 0.4) and leaves a basin, the coldest refines within 0.2 %;
+      # that one, whose hottest took a typical move with probability ~0.002, left 1 of 8
+      # starts within 1 % of the best, with block moves too
+      temperature: {initial: 0.4, final: 0.002}
       polish: true
+      block_moves: true
   # The 63 g striker: chaotic after a few ms, so each arrangement is judged on realisations
   # drawn as inputs/studies/ensembles.yaml draws them (striker speed 1 %, bead masses), the
   # same draws for every arrangement, by their median wall peak; the written scenes run the

@@ -211,5 +211,6 @@ def test_the_default_study_validates():
     for spec in config["loadings"].values():
         assert spec["base"].run.duration == pytest.approx(1e-2, rel=1e-15)  # the window, as given
     jobs = design.jobs(config)
-    # 9661 arrangements of at most 6 blocks in batches of 2000, then one job per start
-    assert jobs["solitary"] == [f"{b:03d}" for b in range(5)] + [f"anneal_{k}" for k in range(8)]
+    # 57 541 arrangements of at most 7 blocks in batches of 2000 (29, the last of 1541), then
+    # one job per start
+    assert jobs["solitary"] == [f"{b:03d}" for b in range(29)] + [f"anneal_{k}" for k in range(8)]

@@ -147,3 +147,68 @@ def test_kicks_end_no_higher_than_the_polish_they_start_from():
         assert kicked["signed"] <= plain["signed"]
         improved += kicked["kicks_improved"]
     assert improved > 0  # a random objective has many local minima: some kick finds a lower one
+
+
+def test_the_block_neighbourhood_of_a_small_order_is_every_block_put_elsewhere():
+    # SPPS above the wall's S: its blocks S, PP, S each put back at every other place
+    # (S on top of PP: PSPS, below it: PPSS; PP below both S: SSPP; the last S between the
+    # P: SPSP), the bottom bead kept
+    assert search.block_neighbours("SPPSS", True) == ["PPSSS", "PSPSS", "SPSPS", "SSPPS"]
+    # in so short an order each of them is also one single move (moving PP past an S is
+    # relocating that S); in a longer one not (test_the_block_polish_reaches_an_optimum_...)
+    assert search.neighbours("SPPSS", True) == search.block_neighbours("SPPSS", True)
+
+
+def test_every_block_move_proposed_is_a_block_neighbour_and_every_one_is_proposed():
+    rng = np.random.default_rng(4)
+    order = "SSPPPSSPSSSS"
+    singles = set(search.neighbours(order, True))
+    blocky = set(search.block_neighbours(order, True))
+    proposed = {search.propose(rng, order, True, block_moves=True) for _ in range(8000)}
+    # 8000 draws; a block move is drawn with probability >= 1/4 * 1/5 blocks * 1/11 places
+    # = 1/220: missing one of the < 60 has probability < 60 * exp(-8000/220) ~ 1e-14
+    assert proposed == singles | blocky
+    for o in blocky:  # the inventory and the steel on the wall kept
+        assert sorted(o) == sorted(order) and o[-1] == "S"
+
+
+def test_without_block_moves_the_proposals_draw_what_they_drew_before():
+    # the same seed proposes the same moves as the three-kind propose did: studies without
+    # block_moves search exactly as before
+    a, b = np.random.default_rng(9), np.random.default_rng(9)
+    order = "SPSSPSSPSS"
+    assert [search.propose(a, order, True) for _ in range(50)] == \
+        [search.propose(b, order, True, block_moves=False) for _ in range(50)]
+
+
+def test_the_block_polish_reaches_an_optimum_a_single_move_cannot():
+    # a planted optimum one block move from the start (the PPP block put on top) but more than
+    # one single move away; every other order is worse than the start: the single moves'
+    # descent stays, the variable-neighbourhood descent reaches the planted order
+    start, planted = "SSPPPSSSS", "PPPSSSSSS"
+    assert planted not in search.neighbours(start, True)
+    assert planted in search.block_neighbours(start, True)
+    values = {start: 1.5, planted: 0.5}
+    toy = Toy(lambda o: values.get(o, 2.0))
+    assert search.polish(start, 1.5, toy, block_moves=False) == (start, 1.5, 0)
+    assert search.polish(start, 1.5, toy, block_moves=True) == (planted, 0.5, 1)
+
+
+def test_the_block_polish_ends_on_a_minimum_of_both_neighbourhoods_and_finds_the_optimum():
+    # 6 S + 3 P (56 orders) with random values: from every order the polish ends where no
+    # single and no block move is lower; a block-distance objective (how many of the
+    # planted order's beads are out of place) it solves from every start, as the exhaustive
+    # enumeration's optimum
+    values = random_objective(6, 3, 13)
+    toy = Toy(values.__getitem__)
+    for order in orders_of(6, 3):
+        end, value, _ = search.polish(order, values[order], toy, block_moves=True)
+        assert value == values[end] <= values[order]
+        assert all(values[o] >= value for o in search.neighbours(end, True))
+        assert all(values[o] >= value for o in search.block_neighbours(end, True))
+    planted = "SPPSSSPSS"
+    toy = Toy(lambda o: 1.0 + mismatches(o, planted))
+    best = min(orders_of(6, 3), key=lambda o: toy([o])[0])
+    assert best == planted
+    for order in orders_of(6, 3):
+        assert search.polish(order, toy([order])[0], toy, block_moves=True)[:2] == (planted, 1.0)

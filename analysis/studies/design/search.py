@@ -13,8 +13,11 @@ Phys. Chem. Chem. Phys. 7, 3910 (2005)), then polishes its best by steepest desc
 - moves (propose): a block boundary shifted by one bead (an adjacent swap, the local change of
   a block's length), a stiff and a soft bead swapped (any two positions: these alone reach
   every order of the inventory), or one bead taken out and put back elsewhere (a block, or
-  the beads between, moved by one), each with probability 1/3; every move keeps the
-  inventory and the steel on the wall exactly, with no repair step;
+  the beads between, moved by one), each with probability 1/3; with `block_moves`, a fourth
+  kind, a whole block taken out and put back at any other place (merged with a block of its
+  material, splitting one of the other, or moved past its neighbours: many single moves at
+  once, each of which alone may be uphill), each kind with probability 1/4; every move
+  keeps the inventory and the steel on the wall exactly, with no repair step;
 - energy: the logarithm of the objective (so a temperature is a relative change);
 - replicas at temperatures geometric from `initial` to `final` (ladder), one proposal each
   per sweep, all evaluated in one batched call, Metropolis acceptance at each replica's
@@ -22,11 +25,14 @@ Phys. Chem. Chem. Phys. 7, 3910 (2005)), then polishes its best by steepest desc
   odd) accepted with min(1, exp((1/T_hot - 1/T_cold)(E_hot - E_cold))): a replica that
   finds a good basin hot hands it down to the cold ones, which refine it, and the hot ones
   keep the search from freezing in the first basin, as a falling temperature does;
-- polish (descend): from the best the replicas found, every order one move away evaluated in
-  one batched call and the best taken, until none is better: each start ends on a local
-  minimum of all three moves; optionally kicks: a few random moves from the start's best and
-  a descent again, kept if lower (iterated local search: Lourenco, Martin and Stuetzle, in
-  Handbook of Metaheuristics, 2003).
+- polish (polish, descend): from the best the replicas found, every order one move away
+  evaluated in one batched call and the best taken, until none is better: each start ends on
+  a local minimum of the three single moves; with `block_moves`, a variable-neighbourhood
+  descent: at that minimum every order one block move away is evaluated too, the best taken
+  if lower and the single moves' descent resumed, so the start ends on a minimum of all four
+  moves; optionally kicks: a few random moves from the start's best and a polish again, kept
+  if lower (iterated local search: Lourenco, Martin and Stuetzle, in Handbook of
+  Metaheuristics, 2003).
 Independent starts from random orders (seeds seed, seed + 1, ...); repeated arrangements are
 looked up, not re-run. A start is deterministic: its seed fixes every proposal and acceptance.
 Tempering rather than a genetic algorithm: the objective is cheap (a few ms per solitary
@@ -142,12 +148,33 @@ def _movable(order: str, steel_on_the_wall: bool) -> int:
     return len(order) - (1 if steel_on_the_wall else 0)
 
 
-def propose(rng, order: str, steel_on_the_wall: bool) -> str:
-    """One random move (module docstring), each kind with probability 1/3: a block boundary
-    shifted by one bead, a stiff and a soft bead swapped, or one bead relocated; the bottom
-    bead stays when steel must be on the wall."""
+def _move_block(order: str, first: int, length: int, j: int) -> str:
+    """The run of `length` beads from position `first` taken out and put back so that it
+    starts at position j of what is left (0: on top)."""
+    beads = list(order)
+    run = beads[first:first + length]
+    del beads[first:first + length]
+    beads[j:j] = run
+    return "".join(beads)
+
+
+def _block_starts(order: str, movable: int) -> list[tuple[int, int]]:
+    """(first position, length) of each block of the movable beads (the bottom bead, when
+    steel must be on the wall, is not part of any: it stays)."""
+    out, first = [], 0
+    for i in range(1, movable + 1):
+        if i == movable or order[i] != order[first]:
+            out.append((first, i - first))
+            first = i
+    return out
+
+
+def propose(rng, order: str, steel_on_the_wall: bool, block_moves: bool = False) -> str:
+    """One random move (module docstring), each kind equally likely: a block boundary shifted
+    by one bead, a stiff and a soft bead swapped, one bead relocated, and, with block_moves,
+    a whole block relocated; the bottom bead stays when steel must be on the wall."""
     movable = _movable(order, steel_on_the_wall)
-    kind = rng.integers(3)
+    kind = rng.integers(4 if block_moves else 3)
     if kind == 0:
         edges = [i for i in range(movable - 1) if order[i] != order[i + 1]]
         i = edges[rng.integers(len(edges))]
@@ -156,6 +183,14 @@ def propose(rng, order: str, steel_on_the_wall: bool) -> str:
         stiff = [i for i in range(movable) if order[i] == STIFF]
         soft = [i for i in range(movable) if order[i] == SOFT]
         return _swap(order, stiff[rng.integers(len(stiff))], soft[rng.integers(len(soft))])
+    if kind == 3:  # a block taken out and put back elsewhere among the movable beads: merged
+        # with a block of its material, splitting one of the other, or swapped past neighbours
+        runs = _block_starts(order, movable)
+        while True:
+            first, length = runs[rng.integers(len(runs))]
+            moved = _move_block(order, first, length, int(rng.integers(movable - length + 1)))
+            if moved != order:
+                return moved
     while True:  # a relocation that changes the order (moving a bead within its block does not)
         i, j = (int(x) for x in rng.integers(movable, size=2))
         moved = _relocate(order, i, j)
@@ -175,6 +210,18 @@ def neighbours(order: str, steel_on_the_wall: bool) -> list[str]:
     return sorted(out)
 
 
+def block_neighbours(order: str, steel_on_the_wall: bool) -> list[str]:
+    """Every order one block move away (a whole block of the movable beads put back at any
+    other place), each once, sorted; not the order itself. A block of one bead moved is a
+    relocation: those are in neighbours too."""
+    movable = _movable(order, steel_on_the_wall)
+    out = {_move_block(order, first, length, j)
+           for first, length in _block_starts(order, movable)
+           for j in range(movable - length + 1)}
+    out.discard(order)
+    return sorted(out)
+
+
 def ladder(initial: float, final: float, replicas: int) -> list[float]:
     """The replicas' temperatures, geometric from initial (the hottest) to final; one replica
     runs at final."""
@@ -183,19 +230,41 @@ def ladder(initial: float, final: float, replicas: int) -> list[float]:
     return [initial * (final / initial) ** (r / (replicas - 1)) for r in range(replicas)]
 
 
-def descend(order: str, value: float, evaluate) -> tuple[str, float, int]:
+def descend(order: str, value: float, evaluate, around=neighbours) -> tuple[str, float, int]:
     """Steepest descent from an order of signed objective `value`: each step evaluates every
-    neighbour (one batched call) and moves to the best, the first in sorted order on a tie,
-    until none is better; returns the local minimum, its value and the steps taken.
-    evaluate(orders) gives signed objectives (Evaluator, or any such callable)."""
+    neighbour (around(order, steel_on_the_wall), one batched call) and moves to the best, the
+    first in sorted order on a tie, until none is better; returns the local minimum, its value
+    and the steps taken. evaluate(orders) gives signed objectives (Evaluator, or any such
+    callable)."""
     steps = 0
     while True:
-        around = neighbours(order, evaluate.steel_on_the_wall)
-        values = evaluate(around)
+        near = around(order, evaluate.steel_on_the_wall)
+        values = evaluate(near)
         i = int(np.argmin(values))  # the first of equal minima
         if values[i] >= value:
             return order, value, steps
-        order, value, steps = around[i], values[i], steps + 1
+        order, value, steps = near[i], values[i], steps + 1
+
+
+def polish(order: str, value: float, evaluate, block_moves: bool) -> tuple[str, float, int]:
+    """The polish: steepest descent over the single moves (neighbours); with block_moves, a
+    variable-neighbourhood descent (Hansen and Mladenovic, Eur. J. Oper. Res. 130, 449
+    (2001)): at each local minimum of the single moves every block move (block_neighbours)
+    is evaluated, the best taken if it is lower and the single moves' descent resumed from
+    there, until no single and no block move is better. Returns the minimum, its value and
+    the steps taken (of both kinds)."""
+    steps = 0
+    while True:
+        order, value, taken = descend(order, value, evaluate)
+        steps += taken
+        if not block_moves:
+            return order, value, steps
+        near = block_neighbours(order, evaluate.steel_on_the_wall)
+        values = evaluate(near)
+        i = int(np.argmin(values))
+        if values[i] >= value:
+            return order, value, steps
+        order, value, steps = near[i], values[i], steps + 1
 
 
 def temper(spec: dict, start: int, evaluate, n_stiff: int, n_soft: int) -> dict:
@@ -205,8 +274,12 @@ def temper(spec: dict, start: int, evaluate, n_stiff: int, n_soft: int) -> dict:
     temperatures, then, with spec['polish'], steepest descent from the best found, and, with
     spec['kicks'] (count, moves), that many times: `moves` random moves from the start's best
     and a descent from there, kept if it ends lower (iterated local search). The signed
-    objectives are evaluate's (smaller is better); returns the start's record."""
+    objectives are evaluate's (smaller is better); returns the start's record (tempered_sweep:
+    the sweep whose proposal was the tempering's best, 0 for one of the random first orders).
+    With spec['block_moves'] the proposals include block moves and the polish is the
+    variable-neighbourhood descent (polish)."""
     wall = evaluate.steel_on_the_wall
+    blocky = spec.get("block_moves", False)
     rng = np.random.default_rng(spec["seed"] + start)
     temperatures = ladder(spec["temperature"]["initial"], spec["temperature"]["final"],
                           spec["replicas"])
@@ -214,15 +287,15 @@ def temper(spec: dict, start: int, evaluate, n_stiff: int, n_soft: int) -> dict:
     values = list(evaluate(states))
     first = int(np.argmin(values))
     best, best_value = states[first], values[first]
-    accepted = exchanged = 0
+    accepted = exchanged = found_at = 0
     for sweep in range(spec["sweeps"]):
-        proposals = [propose(rng, s, wall) for s in states]
+        proposals = [propose(rng, s, wall, blocky) for s in states]
         for r, (new, t) in enumerate(zip(evaluate(proposals), temperatures, strict=True)):
             delta = energy(new) - energy(values[r])
             if delta <= 0.0 or rng.random() < math.exp(-delta / t):
                 states[r], values[r], accepted = proposals[r], new, accepted + 1
                 if new < best_value:
-                    best, best_value = proposals[r], new
+                    best, best_value, found_at = proposals[r], new, sweep + 1
         for r in range(sweep % 2, len(temperatures) - 1, 2):  # even pairs, then odd pairs
             hot, cold = temperatures[r], temperatures[r + 1]
             exponent = (1.0 / hot - 1.0 / cold) * (energy(values[r]) - energy(values[r + 1]))
@@ -232,20 +305,21 @@ def temper(spec: dict, start: int, evaluate, n_stiff: int, n_soft: int) -> dict:
                 exchanged += 1
     tempered, tempered_value, steps = best, best_value, 0
     if spec["polish"]:
-        best, best_value, steps = descend(best, best_value, evaluate)
+        best, best_value, steps = polish(best, best_value, evaluate, blocky)
     kicks = design.kicks(spec)
     improved = 0
     for _ in range(kicks["count"]):  # iterated local search from the start's best
         kicked = best
         for _ in range(kicks["moves"]):
-            kicked = propose(rng, kicked, wall)
-        found, value, taken = descend(kicked, evaluate([kicked])[0], evaluate)
+            kicked = propose(rng, kicked, wall, blocky)
+        found, value, taken = polish(kicked, evaluate([kicked])[0], evaluate, blocky)
         steps += taken
         if value < best_value:
             best, best_value, improved = found, value, improved + 1
     return {"start": start, "seed": spec["seed"] + start, "best": best, "signed": best_value,
             "tempered": tempered, "tempered_signed": tempered_value, "polish_steps": steps,
             "kicks_improved": improved, "accepted_moves": accepted, "exchanges": exchanged,
+            "tempered_sweep": found_at,
             "proposals": len(temperatures) * (spec["sweeps"] + 1)}
 
 

@@ -21,7 +21,8 @@ floor(b/2) blocks; each material's beads are split into its blocks in C(n - 1, p
 products of binomials (steel on the wall: the last block is steel). The full space of bead
 orders (``count_orders``: C(n_S + n_P - 1, n_P) with steel on the wall, 44 352 165 for
 22 + 10) is searched from independent starts, each parallel tempering then a polish by
-steepest descent (analysis.studies.design.search).
+steepest descent, with block moves a variable-neighbourhood descent
+(analysis.studies.design.search).
 
 Work is split into jobs (``jobs``): the exhaustive space in batches of ``exhaustive.batch``
 candidates (``000``, ``001``, ...) and one job per start (``anneal_0``, ...), each a
@@ -49,8 +50,8 @@ OBJECTIVES = {"wall_peak": ("wall_peak_N", 1.0), "impulse": ("impulse_N_s", 1.0)
               "arrival": ("arrival_time_s", -1.0), "soft_energy": ("soft_energy_J", -1.0)}
 MAX_HOURS = 4.0  # a loading's search estimated (one core) to take longer is refused: its jobs
 # share the cores, so this is at most a few hours of wall clock
-POLISH_STEPS = 5  # descent steps of a start's polish in the cost estimate: 1-4 were taken
-# from the tempering's best on the solitary loading
+POLISH_STEPS = 5  # descent steps of a start's polish in the cost estimate: 0-4 were taken
+# from the tempering's best on the solitary loading (0 with 12 replicas and 3000 sweeps)
 DRAW_STREAM = "design"  # the bead-mass draws' stream name: one for every candidate (see module)
 
 
@@ -145,12 +146,13 @@ def search_seconds(config: dict, loading: str) -> float:
     """The estimated reference time of one loading's search on one core (s): every exhaustive
     candidate, every tempering proposal and POLISH_STEPS neighbourhoods of each start's
     polish (about (n_S + n_P)^2 neighbours each: the relocations; the swaps add at most
-    n_S n_P), times its realisations; repeated
-    arrangements (looked up, not re-run) make it an upper end."""
+    n_S n_P; with block moves as many again, a block's every other place), times its
+    realisations; repeated arrangements (looked up, not re-run) make it an upper end."""
     spec = config["loadings"][loading]
     n_stiff, n_soft = config["stiff"].count, config["soft"].count
     start = spec["annealing"]
-    polish = POLISH_STEPS * (n_stiff + n_soft) ** 2  # neighbourhoods, each about n^2
+    polish = POLISH_STEPS * (n_stiff + n_soft) ** 2 \
+        * (2 if start.get("block_moves", False) else 1)  # neighbourhoods, each about n^2
     candidates = count_block_arrangements(n_stiff, n_soft, spec["exhaustive"]["max_blocks"],
                                           config["steel_on_the_wall"]) \
         + start["starts"] * (start["replicas"] * (start["sweeps"] + 1)
