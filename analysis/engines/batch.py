@@ -27,9 +27,11 @@ flat loop over bodies x chains that LLVM vectorises across the chains; numba's p
 the blocks over the cores. (An earlier layout, blocks with a nested lane loop of runtime
 length, was slower per core than one chain per loop: LLVM left the short inner loops scalar;
 one chain per loop, the previous kernel, ran at 1.02x the single-chain kernel.) This one ran
-at 1.5-1.7x the single-chain kernel's chain-steps per second on one core and 1.65x the
-previous batched kernel's (one process, 64 chains, load average 0.9 on 2 cores; 1.9-2.2x
-under a load of 5-7, where the single-chain loop suffered more). The last
+at 1.5-1.75x the single-chain kernel's bare chain-steps per second on one core and 1.65x the
+previous batched kernel's (benchmarks/batch.py 64 3: one process, 64 chains; 1.75x on a quiet
+machine, 1.9-2.2x under a load of 5-7, where the single-chain loop suffered more), and at
+2.6x (all 64 at once) to 3.5x (calls of 8) the design search's candidates per second of the
+single-chain kernel with its samples (benchmarks/design.py 64 3, one thread). The last
 block is filled with copies of the last chain, whose results are dropped.
 """
 
