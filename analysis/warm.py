@@ -1,8 +1,8 @@
 """A warm interpreter for the pipeline's steps: one server process that has imported the
 scientific stack and the project once, and forks a child for each `python -m analysis`
 command a Snakemake job runs, so that no job pays the imports itself (numpy, scipy, pandas,
-numba and its cached kernels, MDAnalysis, h5py, matplotlib: 2-3 s of CPU in a fresh
-process, for jobs whose own work often takes less).
+numba, MDAnalysis, h5py, matplotlib: 2-3 s of CPU in a fresh process, for jobs whose own
+work often takes less).
 
 - The Snakefile starts the server (``start``, from its onstart hook: local execution only,
   never in a dry run, and not when inputs/pipeline.yaml says ``warm_interpreter: false``) on
@@ -114,8 +114,10 @@ PRELOAD = ("numpy", "scipy.integrate", "scipy.ndimage", "scipy.signal", "scipy.s
 
 
 def preload() -> None:
-    """Import what the steps import, and load the reference kernel's versions (numba's
-    cache), once for every child."""
+    """Import what the steps import, once for every child. The numba kernels are not loaded
+    here: in a fresh clone that would compile every version before the first job could start
+    (25 s on one core, measured); each child loads the versions it runs, from numba's cache
+    once the first has compiled them."""
     import importlib
 
     import matplotlib
@@ -125,9 +127,6 @@ def preload() -> None:
             importlib.import_module(name)
         except ImportError:  # a module renamed: its step imports it itself
             pass
-    from analysis.engines import reference
-    for flags in range(8):
-        reference._load_kernel(bool(flags & 1), bool(flags & 2), bool(flags & 4))
 
 
 DONE = "warm: done"  # a finished child's line in the server's log (benchmarks/pipeline.py)

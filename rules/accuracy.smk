@@ -47,6 +47,9 @@ rule cost_scaling:
     params:
         sizes=config.get("cost_sizes", [32, 100, 1000, 10000, 100000]),
     threads: 2  # alone on a 2-core machine (Snakemake caps it at --cores)
+    # first, as the pipeline starts: the accuracy rule, which waits for it, then runs beside
+    # the other jobs instead of alone at the end (with one core idle), after the ensembles
+    priority: 50
     log:
         paths.log(R, "cost_scaling"),
     benchmark:
