@@ -24,6 +24,7 @@ rule accuracy_scene:
         converged=paths.accuracy_scene(R, "{scene}", "json"),
     params:
         lmp=LMP,
+    priority: 40  # the accuracy chain first (cost_scaling)
     log:
         paths.log(R, "accuracy_scene", "{scene}"),
     benchmark:
@@ -47,8 +48,9 @@ rule cost_scaling:
     params:
         sizes=config.get("cost_sizes", [32, 100, 1000, 10000, 100000]),
     threads: 2  # alone on a 2-core machine (Snakemake caps it at --cores)
-    # first, as the pipeline starts: the accuracy rule, which waits for it, then runs beside
-    # the other jobs instead of alone at the end (with one core idle), after the ensembles
+    # The accuracy chain first (this benchmark, the scenes' studies, their summary; the
+    # pipeline's longest chain of single-core jobs): the summary then runs beside the other
+    # jobs, not alone after the ensembles with one core idle.
     priority: 50
     log:
         paths.log(R, "cost_scaling"),
@@ -78,6 +80,7 @@ rule accuracy:
     params:
         scenes=STUDY["scenes"],
         out=subpath(output.table, parent=True),
+    priority: 40  # the accuracy chain first (cost_scaling)
     log:
         paths.log(R, "accuracy"),
     benchmark:
