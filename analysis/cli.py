@@ -33,7 +33,6 @@ DESCRIPTION = ("Granular containers (Daraio et al., PRL 96, 058002, 2006): simul
 STEP_HELP = "the pipeline's steps, one per Snakemake rule, and single steps to run by hand"
 KEEP_DUMPS = ("LAMMPS: keep its dump files in run/ (by default they are deleted once read "
               "into trajectory.h5md, which holds every number they do)")
-RECORD_MODULES = "ANALYSIS_RECORD_MODULES"  # folder: each command writes the modules it imported
 
 
 def _run_options(args) -> dict:
@@ -532,7 +531,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
 def _record_modules(command: str) -> None:
     """With ANALYSIS_RECORD_MODULES set, write the project modules this process imported
     (the pipeline tests compare them with each rule's code inputs)."""
-    folder = os.environ.get(RECORD_MODULES)
+    folder = os.environ.get(paths.RECORD_MODULES)
     if folder:
         os.makedirs(folder, exist_ok=True)
         loaded = sorted(m for m in sys.modules if m == "analysis" or m.startswith("analysis."))

@@ -50,6 +50,10 @@ PACKAGED_INPUTS = DATA / "inputs"
 INPUTS_VARIABLE = "GRANULAR_CONTAINERS_INPUTS"
 # The environment variable naming the LAMMPS command to run (analysis.engines.lammps.installation).
 LMP_VARIABLE = "GRANULAR_CONTAINERS_LMP"
+# A folder: with it set, each `python -m analysis` command writes there the project modules it
+# imported (analysis.cli; the pipeline tests compare them with each rule's code inputs), and
+# runs in a fresh process, never the warm interpreter (analysis.warm).
+RECORD_MODULES = "ANALYSIS_RECORD_MODULES"
 INPUTS = Path(os.environ.get(INPUTS_VARIABLE) or PACKAGED_INPUTS).absolute()
 SCHEMAS = INPUTS / "schemas"
 MATERIALS = INPUTS / "materials.yaml"

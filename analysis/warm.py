@@ -27,14 +27,16 @@ inherit too); everything a step reads from its environment when it runs is the c
 
 import json
 import os
+import re
 import signal
 import socket
 import struct
 import sys
 import time
 
+from analysis.paths import RECORD_MODULES
+
 VARIABLE = "GRANULAR_CONTAINERS_WARM"  # the socket's path, for the jobs
-RECORD_MODULES = "ANALYSIS_RECORD_MODULES"  # analysis.cli's: the step must run fresh
 _INT = struct.Struct("!i")
 FORWARDED = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 BIND_TIMEOUT_S = 10.0  # start waits this long at most for the server's socket
@@ -129,7 +131,14 @@ def preload() -> None:
             pass
 
 
-DONE = "warm: done"  # a finished child's line in the server's log (benchmarks/pipeline.py)
+DONE = "warm: done"  # a finished child's line in the server's log (finished_steps)
+_DONE = re.compile(rf"^{DONE} pid \d+ step (\S+) status -?\d+ cpu_s (\S+) peak_mb (\S+)$")
+
+
+def finished_steps(log) -> list[tuple[str, float, float]]:
+    """(step, CPU s, peak resident MB) of each child the server's log says finished."""
+    return [(found[1], float(found[2]), float(found[3]))
+            for found in map(_DONE.match, open(log).read().splitlines()) if found]
 
 
 def _reap(started: dict) -> None:

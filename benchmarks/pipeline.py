@@ -32,7 +32,7 @@ import pandas as pd
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from analysis import paths  # noqa: E402
+from analysis import paths, warm  # noqa: E402
 
 BEGIN, END = "<!-- pipeline-benchmark:begin -->", "<!-- pipeline-benchmark:end -->"
 
@@ -54,19 +54,11 @@ def jobs(results: Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-DONE = re.compile(r"^warm: done pid \d+ step (\S+) status (-?\d+) cpu_s (\S+) peak_mb (\S+)$")
-
-
 def warm_steps(results: Path) -> pd.DataFrame:
     """One row per step the warm interpreter ran (its log): rule, CPU s, peak RSS (MB)."""
     log = paths.log(results, "warm")
-    rows = []
-    if log.is_file():
-        for line in log.read_text().splitlines():
-            found = DONE.match(line)
-            if found:
-                rows.append({"rule": found[1].replace("-", "_"), "cpu_s": float(found[3]),
-                             "max_rss_mb": float(found[4])})
+    rows = [{"rule": step.replace("-", "_"), "cpu_s": cpu, "max_rss_mb": peak}
+            for step, cpu, peak in (warm.finished_steps(log) if log.is_file() else [])]
     return pd.DataFrame(rows, columns=["rule", "cpu_s", "max_rss_mb"])
 
 

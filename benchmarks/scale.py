@@ -184,9 +184,10 @@ def dump_cost(sizes, repeats: int, bare: dict, rows: list) -> None:
     print(f"   {'N':>7s} {'every':>7s} {'write/frame':>12s} {'per body':>9s} {'of loop':>8s} "
           f"{'bytes/frame':>12s} {'per body':>9s} {'read/frame':>11s} {'per body':>9s}")
     for n in sizes:
-        every = bare[n].steps // dump_frames(n)
+        in_loop = dump_frames(n)
+        every = bare[n].steps // in_loop
         # without the thermo's energy rows, which LAMMPS also counts as Output
-        cost = lammps(scaling.uniform_chain(n, every * dump_frames(n), output_every=every),
+        cost = lammps(scaling.uniform_chain(n, every * in_loop, output_every=every),
                       repeats, parse=True,
                       extras=[e for e in render.EXTRAS if e != "energy"])
         rows.append({"section": "dumps", **cost.row()})

@@ -27,8 +27,7 @@ from pathlib import Path
 
 import yaml
 
-from analysis.cli import RECORD_MODULES
-from analysis.paths import REPO
+from analysis.paths import RECORD_MODULES, REPO
 from tests.helpers import TINY_DESIGN, snakemake
 
 STUDY = yaml.safe_load((REPO / "inputs/studies/accuracy.yaml").read_text())
