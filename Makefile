@@ -13,12 +13,15 @@ CORES  ?= 2
 
 .PHONY: reproduce test test-fast test-slurm test-browser test-lammps-system benchmark lint clean
 
-$(STAMP): envs/requirements.txt
+UV     := $(BIN)/uv pip install --quiet --python $(BIN)/python
+
+# uv (envs/bootstrap.txt) installs the pinned requirements, byte-compiled as pip does
+$(STAMP): envs/requirements.txt envs/bootstrap.txt
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/requirements.txt
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/bootstrap.txt
+	$(UV) --compile-bytecode -r envs/requirements.txt
 	# the command granular-containers, from this checkout (editable: a path in site-packages)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps \
-		--no-build-isolation -e .
+	$(UV) --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
 reproduce: $(STAMP)
