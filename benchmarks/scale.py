@@ -11,9 +11,9 @@ Prints, in one run:
    time per step and per body-step, set-up time, peak memory;
 3. what dumping costs per output interval in LAMMPS: loop time and bytes per dump frame,
    and the time to read a frame back into a Trajectory.
-Step counts shrink as N grows (each run's loop is about a second; the 2-rank runs take at
+Step counts shrink as N grows (each run's loop is about half a second; the 2-rank runs take at
 most TWO_RANK_STEPS, the dump runs fewer frames past 30 000 beads: dump_frames); the whole
-benchmark takes about a minute. Timings on a shared 2-core machine are noisy (another job may
+benchmark takes under a minute. Timings on a shared 2-core machine are noisy (another job may
 hold a core): each figure is the smallest of --repeats runs.
 
 LAMMPS is always the lammps wheel's (its MPICH runs the 2-rank column): a command of the
@@ -44,8 +44,8 @@ MEMORY_LIMIT = 2 * 2**30  # a 100 000-bead chain must run in LAMMPS within this
 
 
 def lammps_steps(n_beads: int) -> int:
-    """About 1e7 body-steps (~1 s of LAMMPS' loop), at least 100 and at most 1e5 steps."""
-    return max(100, min(100_000, round(1e7 / n_beads / 100) * 100))
+    """About 5e6 body-steps (~0.5 s of LAMMPS' loop), at least 50 and at most 1e5 steps."""
+    return max(50, min(100_000, round(5e6 / n_beads / 50) * 50))
 
 
 # A step on 2 MPI ranks costs at least ~40 us on this machine (MPICH's exchange between the
@@ -94,14 +94,14 @@ def interleaved(scene, repeats: int, variants: list[dict]) -> list:
             for column in zip(*runs, strict=True)]
 
 
-def paper_chain(repeats: int, rows: list) -> None:
+def paper_chain(reference, repeats: int, rows: list) -> None:
     scene = scenes.load(paths.scene_file(PAPER_SCENE))
     every = scene.run.steps_per_output
     bare = scenes.Run(duration=scene.run.duration, timestep=scene.run.timestep,
                       output_interval=scene.run.duration)
     quiet = replace(scene, run=bare)  # samples at the first and the last step only
-    ref = best(lambda: scaling.measure_reference(scene), repeats)
-    ref_bare = best(lambda: scaling.measure_reference(quiet), repeats)
+    ref = best(lambda: reference.measure(scene), repeats)
+    ref_bare = best(lambda: reference.measure(quiet), repeats)
     lmp = lammps(scene, repeats)
     lmp_bare, plain = interleaved(scene, repeats, [{"dumps": False},
                                                    {"dumps": False, "extras": ()}])
@@ -142,7 +142,7 @@ def print_extras(full, plain, ref, repeats: int) -> None:
           f"{(full.output_s - plain.output_s) * us:+.2f} us)")
 
 
-def against_size(sizes, repeats: int, rows: list) -> dict:
+def against_size(reference, sizes, repeats: int, rows: list) -> dict:
     print("\n2. Cost against chain length (uniform steel chain, no output but LAMMPS' extras; "
           "peak = resident memory)")
     print(f"   {'N':>7s} | {'reference':^33s} | {'LAMMPS, 1 rank':^40s} | "
@@ -152,7 +152,7 @@ def against_size(sizes, repeats: int, rows: list) -> dict:
           f"{'us/step':>9s}{'speed-up':>9s}{'peak':>8s}")
     bare = {}
     for n in sizes:
-        ref = best(lambda n=n: scaling.measure_reference(
+        ref = best(lambda n=n: reference.measure(
             scaling.uniform_chain(n, reference_steps(n))), repeats)
         scene = scaling.uniform_chain(n, lammps_steps(n))
         one = lammps(scene, repeats, dumps=False)
@@ -168,9 +168,10 @@ def against_size(sizes, repeats: int, rows: list) -> dict:
               f"{one.setup_s + one.render_s:7.2f}s{one.peak_rss / mib:7.0f}M"
               f"{one.lammps_bytes / mib:6.0f}M | {two.s_per_step * 1e6:9.2f}"
               f"{one.s_per_step / two.s_per_step:8.2f}x{two.peak_rss / mib:7.0f}M")
-    print("   (reference: loop in a fresh process, set-up = build + allocate, peak includes "
-          "~160 MiB of interpreter and numba; LAMMPS: set-up = render + start + read + "
-          "neighbour lists + finish, own = its 'Per MPI rank memory allocation')")
+    print("   (reference: loop in a process of its own, set-up = build + allocate, peak "
+          f"includes its {ref.base_rss / mib:.0f} MiB before the run (interpreter, numba); "
+          "LAMMPS: set-up = render + start + read + neighbour lists + finish, own = its "
+          "'Per MPI rank memory allocation')")
     if max(sizes) >= 100_000:
         big = bare[max(sizes)]
         print(f"   {max(sizes)} beads in LAMMPS: peak {big.peak_rss / 2**30:.2f} GiB "
@@ -213,8 +214,9 @@ def main(argv=None) -> None:
     if os.environ.pop(paths.LMP_VARIABLE, None):
         print(f"{paths.LMP_VARIABLE} set aside: this benchmark times the lammps wheel's LAMMPS")
     rows: list[dict] = []
-    paper_chain(max(3, args.repeats), rows)
-    bare = against_size(args.sizes, args.repeats, rows)
+    with scaling.ReferenceWorker() as reference:  # one process for the reference's runs
+        paper_chain(reference, max(3, args.repeats), rows)
+        bare = against_size(reference, args.sizes, args.repeats, rows)
     dump_cost(args.sizes, args.repeats, bare, rows)
     if args.out:
         def write(path):

@@ -8,11 +8,12 @@ memory of the process(es), and for LAMMPS the bytes of its dumps. benchmarks/sca
 the figures and writes them as CSV; analysis.engines.cost uses them to refuse runs that could
 not finish or fit.
 
-Peak memory is the resident set size: the reference runs in a fresh Python process that
-reports its own peak (ru_maxrss, the interpreter and numba included, and its RSS before the
-run, to subtract); LAMMPS' process tree (mpiexec, the wheel's Python launcher and every
-rank) is followed every few milliseconds while it runs and each process's own peak (VmHWM)
-is summed, so the last few milliseconds of a process may be missed.
+Peak memory is the resident set size: the reference runs in a Python process of its own
+(ReferenceWorker: one for a series of runs) that resets its peak before each run and reports
+it after (the interpreter and numba included, and its RSS before the run, to subtract);
+LAMMPS' process tree (mpiexec, the wheel's Python launcher and every rank) is followed every
+few milliseconds while it runs and each process's own peak (VmHWM) is summed, so the last few
+milliseconds of a process may be missed.
 Timings on a shared machine are noisy: repeat and take the smallest.
 """
 
@@ -21,6 +22,7 @@ import pickle
 import re
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from dataclasses import asdict, dataclass, replace
@@ -94,44 +96,118 @@ class Cost:
                 "s_per_body_step": self.s_per_step / self.n_bodies}
 
 
-# ---- reference: in a fresh process, so its peak memory is its own
+# ---- reference: in a process of its own, so its peak memory is its own
+
+def _peak_reset() -> bool:
+    """Reset this process's peak resident size to its present one (Linux 4.0+:
+    /proc/self/clear_refs); False where the kernel does not let it."""
+    try:
+        with open("/proc/self/clear_refs", "w") as fh:
+            fh.write("5")
+        return True
+    except OSError:
+        return False
+
+
+def _status_kib(field: str) -> int:
+    """A size from /proc/self/status (kB), e.g. VmHWM (the peak resident size)."""
+    with open("/proc/self/status") as fh:
+        return next(int(line.split()[1]) for line in fh if line.startswith(f"{field}:"))
+
 
 def _reference_worker() -> None:
-    """Read (scene, integrator) pickled on stdin, run the reference, print a JSON Cost."""
-    import resource
-
+    """Answer (scene, integrator) requests pickled on stdin one after another, each with a
+    JSON Cost line on stdout. Before each run the process resets its peak resident size, so
+    the peak is that run's (the interpreter and numba included); where it cannot, it answers
+    one request and exits, and ReferenceWorker starts a fresh process for the next."""
     from analysis.engines import reference
     from analysis.model import chain
-    scene, integrator = pickle.load(sys.stdin.buffer)
-    # numba's cache, loaded once per process (for the scene's effects): not the run's set-up
-    reference.load_kernel(chain.build(scene))
-    base = psutil.Process().memory_info().rss
-    start = time.perf_counter()
-    model = chain.build(scene)
-    traj = reference.simulate(model, integrator=integrator)
-    total = time.perf_counter() - start
-    # ru_maxrss (KiB on Linux) is the kernel's high-water mark, which it updates lazily: it
-    # can lag the resident size of the moment by a few pages, so the peak is at least that
-    peak = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
-               psutil.Process().memory_info().rss)
-    print(json.dumps({"n_bodies": model.n_bodies, "steps": traj.steps,
-                      "outputs": int(traj.time_s.size), "loop_s": traj.wall_clock_s,
-                      "setup_s": total - traj.wall_clock_s, "peak_rss": peak,
-                      "base_rss": base}))
+    while True:
+        try:
+            scene, integrator = pickle.load(sys.stdin.buffer)
+        except EOFError:
+            return
+        # numba's cache, loaded once per process (for the scene's effects): not the run's set-up
+        reference.load_kernel(chain.build(scene))
+        reset = _peak_reset()
+        base = psutil.Process().memory_info().rss
+        start = time.perf_counter()
+        model = chain.build(scene)
+        traj = reference.simulate(model, integrator=integrator)
+        total = time.perf_counter() - start
+        if reset:
+            peak = _status_kib("VmHWM") * 1024
+        else:
+            # ru_maxrss (KiB on Linux), the kernel's high-water mark, updated lazily: it can
+            # lag the resident size of the moment by a few pages, so the peak is at least that
+            import resource
+            peak = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+                       psutil.Process().memory_info().rss)
+        print(json.dumps({"n_bodies": model.n_bodies, "steps": traj.steps,
+                          "outputs": int(traj.time_s.size), "loop_s": traj.wall_clock_s,
+                          "setup_s": total - traj.wall_clock_s, "peak_rss": peak,
+                          "base_rss": base}), flush=True)
+        del model, traj
+        if not reset:
+            return
+
+
+class ReferenceWorker:
+    """Reference measurements in one Python process of their own (started on first use,
+    again if it ended; close() or a with block ends it): a fresh process per measurement
+    spent ~1.5 s importing and loading numba's cache before a run of a fraction of that."""
+
+    CODE = "from analysis.engines.scaling import _reference_worker; _reference_worker()"
+
+    def __init__(self):
+        self._proc: subprocess.Popen | None = None
+        self._errors = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        if self._proc is not None:
+            self._proc.stdin.close()
+            self._proc.wait()
+            self._errors.close()
+            self._proc = None
+
+    def measure(self, scene: Scene, integrator: str = "verlet") -> Cost:
+        """Run the scene in the reference integrator in the worker process."""
+        if self._proc is not None and self._proc.poll() is not None:
+            self.close()
+        if self._proc is None:
+            self._errors = tempfile.TemporaryFile()
+            self._proc = subprocess.Popen([sys.executable, "-c", self.CODE], cwd=paths.REPO,
+                                          stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                          stderr=self._errors)
+        try:
+            pickle.dump((scene, integrator), self._proc.stdin)
+            self._proc.stdin.flush()
+        except BrokenPipeError:
+            pass  # it ended: its error text follows
+        line = self._proc.stdout.readline()
+        if not line:
+            self._proc.wait()
+            self._errors.seek(0)
+            text = self._errors.read().decode(errors="replace").strip().splitlines()
+            self.close()
+            raise EngineError(f"reference measurement of {scene.name} failed: "
+                              f"{(text or ['(no error text)'])[-1]}")
+        got = json.loads(line)
+        return Cost(engine="reference", ranks=1, scene=scene.name, dumps=got["outputs"] > 2,
+                    render_s=0.0, output_s=0.0, pair_s=0.0, modify_s=0.0, comm_s=0.0,
+                    lammps_bytes=0.0, dump_bytes=0, **got)
 
 
 def measure_reference(scene: Scene, integrator: str = "verlet") -> Cost:
-    """Run the scene in the reference integrator in a fresh Python process."""
-    code = "from analysis.engines.scaling import _reference_worker; _reference_worker()"
-    done = subprocess.run([sys.executable, "-c", code], input=pickle.dumps((scene, integrator)),
-                          capture_output=True, cwd=paths.REPO)
-    if done.returncode != 0:
-        tail = (done.stderr.decode().strip().splitlines() or ["(no error text)"])[-1]
-        raise EngineError(f"reference measurement of {scene.name} failed: {tail}")
-    got = json.loads(done.stdout.decode().strip().splitlines()[-1])
-    return Cost(engine="reference", ranks=1, scene=scene.name, dumps=got["outputs"] > 2,
-                render_s=0.0, output_s=0.0, pair_s=0.0, modify_s=0.0, comm_s=0.0,
-                lammps_bytes=0.0, dump_bytes=0, **got)
+    """Run the scene in the reference integrator in a fresh Python process of its own."""
+    with ReferenceWorker() as worker:
+        return worker.measure(scene, integrator)
 
 
 # ---- LAMMPS

@@ -7,6 +7,7 @@ import pytest
 from analysis import paths
 from analysis.engines import cost, scaling
 from analysis.engines.lammps import WALL_MAX_TAG
+from analysis.errors import EngineError
 
 
 @pytest.mark.lammps
@@ -48,3 +49,21 @@ def test_reference_measurement():
     assert (measured.engine, measured.n_bodies, measured.steps, measured.outputs) == (
         "reference", 101, 10_000, 2)
     assert measured.loop_s > 0 and measured.peak_rss >= measured.base_rss > 0
+
+
+@pytest.mark.slow
+def test_one_worker_gives_each_run_its_own_peak_and_survives_a_failure():
+    """Several reference measurements in one process (ReferenceWorker): each run's peak is its
+    own (a high-water mark would only grow), and a failed run is one EngineError naming the
+    scene with the worker's last error line, after which a fresh process takes the next."""
+    big, small = scaling.uniform_chain(100_000, steps=1000), scaling.uniform_chain(32, 1000)
+    with scaling.ReferenceWorker() as worker:
+        first, second = worker.measure(big), worker.measure(small)
+        # 100 001 bodies take ~20 MB of state and forces beyond the interpreter's ~160 MB
+        # (161 MB against 180 MB in benchmarks/scale.py); 5 MB is well within that step.
+        assert second.peak_rss < first.peak_rss - 5e6
+        assert second.peak_rss >= second.base_rss > 0
+        with pytest.raises(EngineError, match=r"reference measurement of uniform_steel_"
+                                              r"solitary_32 failed: KeyError: 'leapfrog'"):
+            worker.measure(small, integrator="leapfrog")
+        assert worker.measure(small).steps == 1000
