@@ -45,8 +45,10 @@ def _contact_name(model: ChainModel, c: int) -> str:
     return f"contact {c} ({upper} - bead {c + 1})"
 
 
-def check(model: ChainModel, traj: Trajectory, start: int = 0) -> None:
-    """Raise RunError at the first bad sample at or after index start."""
+def check(model: ChainModel, traj: Trajectory, start: int = 0, energies=None) -> None:
+    """Raise RunError at the first bad sample at or after index start. energies: the run's
+    energy series over all its samples (observables.energies, or its signals table), if the
+    caller has them: they are not evaluated again."""
     rows = slice(start, traj.time_s.size)
     sub = traj.rows(rows)
     finite = _finite(sub, (sub.position_m, sub.velocity_m_s, sub.contact_force_N))
@@ -55,9 +57,14 @@ def check(model: ChainModel, traj: Trajectory, start: int = 0) -> None:
         # Damped contacts: the balance (total + dissipated) where the engine integrates the
         # dissipation, else only a rise of the total (damping can only lower it).
         column = "energy_balance_J" if traj.dissipated_J is not None else "energy_total_J"
-        first = observables.energies(model, traj.rows(slice(0, 1)))[column][0]
-        problems += _drift_problems(model, sub.time_s, observables.energies(model, sub)[column],
-                                    first, traj.dissipated_J is not None)
+        if energies is None:
+            first = observables.energies(model, traj.rows(slice(0, 1)))[column][0]
+            total = observables.energies(model, sub)[column]
+        else:
+            series = np.asarray(energies[column])
+            first, total = series[0], series[rows]
+        problems += _drift_problems(model, sub.time_s, total, first,
+                                    traj.dissipated_J is not None)
     _raise(model, traj.engine, problems)
 
 

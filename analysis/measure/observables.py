@@ -48,11 +48,23 @@ def _stored(model: ChainModel, force, overlap, k):
     return hertz.elastic_energy_at(overlap, k)
 
 
-def _excess_elastic(model: ChainModel, force, static_force, overlap, k):
-    """U(delta) - U(delta0) - F0 (delta - delta0), U of the contacts (_stored)."""
+def _excess_elastic(stored, static_force, overlap, k):
+    """U(delta) - U(delta0) - F0 (delta - delta0), U of the contacts (stored: _stored)."""
     delta0 = hertz.overlap(static_force, k)
-    return (_stored(model, force, overlap, k) - hertz.elastic_energy(static_force, k)
-            - static_force * (overlap - delta0))
+    return stored - hertz.elastic_energy(static_force, k) - static_force * (overlap - delta0)
+
+
+def _elastic_terms(model: ChainModel, traj: Trajectory):
+    """Per sample, each contact's elastic energy (_stored) and its overlap, and the wall's
+    (None without a wall): the power of the Hertz law, the costly part of the energies,
+    evaluated once for all that is summed from them."""
+    overlap = contact_overlap(model, traj)
+    contacts = (_stored(model, traj.contact_force_N, overlap, model.contact_stiffness), overlap)
+    if model.wall is None:
+        return contacts, None
+    wall_overlap = model.radius[-1] - traj.position_m[:, -1]
+    return contacts, (_stored(model, traj.wall_force_N, wall_overlap, model.wall.stiffness),
+                      wall_overlap)
 
 
 def sensor_force(model: ChainModel, traj: Trajectory, bead: int) -> np.ndarray:
@@ -61,19 +73,19 @@ def sensor_force(model: ChainModel, traj: Trajectory, bead: int) -> np.ndarray:
     return 0.5 * (traj.contact_force_N[:, bead - 1] + below)
 
 
-def _held_terms(model: ChainModel, traj: Trajectory):
+def _held_terms(model: ChainModel, traj: Trajectory, elastic=None):
     """What the energy held by beads is summed from: each body's kinetic energy, each
     contact's elastic energy in excess of the static state, and that excess of the contact
-    below each bead (the wall's counted twice, so its half is all of it)."""
+    below each bead (the wall's counted twice, so its half is all of it). elastic: the
+    run's _elastic_terms, if already evaluated."""
+    (stored, overlap), wall = elastic or _elastic_terms(model, traj)
     kinetic_body = 0.5 * model.mass * traj.velocity_m_s**2
-    excess = _excess_elastic(model, traj.contact_force_N, model.static_contact_force,
-                             contact_overlap(model, traj), model.contact_stiffness)
-    wall = model.wall
+    excess = _excess_elastic(stored, model.static_contact_force, overlap,
+                             model.contact_stiffness)
     wall_excess = np.zeros_like(traj.time_s)
     if wall is not None:
-        wall_overlap = model.radius[-1] - traj.position_m[:, -1]
-        wall_excess = _excess_elastic(model, traj.wall_force_N, model.static_wall_force, wall_overlap,
-                                      wall.stiffness)
+        wall_excess = _excess_elastic(wall[0], model.static_wall_force, wall[1],
+                                      model.wall.stiffness)
     # Contact c joins body c and c+1: bead b has contact b-1 above and b (or the wall) below;
     # the wall contact counts twice its half, i.e. wholly, for the bottom bead.
     below = np.column_stack([excess[:, 1:], 2.0 * wall_excess])
@@ -96,12 +108,11 @@ def held_energy(model: ChainModel, traj: Trajectory, first: int, last: int) -> n
 
 def energies(model: ChainModel, traj: Trajectory) -> dict[str, np.ndarray]:
     """Energy series (J), keyed by signal column name."""
-    terms = _held_terms(model, traj)
-    k = model.contact_stiffness
-    elastic = _stored(model, traj.contact_force_N, contact_overlap(model, traj), k).sum(axis=1)
-    if model.wall is not None:
-        elastic = elastic + _stored(model, traj.wall_force_N,
-                                    model.radius[-1] - traj.position_m[:, -1], model.wall.stiffness)
+    contacts, wall = parts = _elastic_terms(model, traj)
+    terms = _held_terms(model, traj, parts)
+    elastic = contacts[0].sum(axis=1)
+    if wall is not None:
+        elastic = elastic + wall[0]
     body_force = model.body_force()
     potential = np.zeros_like(traj.time_s)
     if body_force is not None:

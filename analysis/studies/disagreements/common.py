@@ -160,8 +160,9 @@ def simulate(scene: Scene) -> Run:
                          "at the study's strongest striker or added force",
                          "narrow the sweep")
     traj = reference.simulate(model)
-    health.check(model, traj)
-    return Run(model, traj, observables.signals(model, traj))
+    table = observables.signals(model, traj)
+    health.check(model, traj, energies=table)
+    return Run(model, traj, table)
 
 
 # ---- reading a sweep ----------------------------------------------------------------------
