@@ -50,8 +50,10 @@ rule cost_scaling:
     threads: 2  # alone on a 2-core machine (Snakemake caps it at --cores)
     # The accuracy chain first (this benchmark, the scenes' studies, their summary; the
     # pipeline's longest chain of single-core jobs): the summary then runs beside the other
-    # jobs, not alone after the ensembles with one core idle.
-    priority: 50
+    # jobs, not alone after the ensembles with one core idle. This benchmark outweighs the two
+    # scene studies that would otherwise take both cores at the start (Snakemake picks the
+    # jobs of the largest summed priority), so it runs first, on a machine still quiet.
+    priority: 100
     log:
         paths.log(R, "cost_scaling"),
     benchmark:
