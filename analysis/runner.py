@@ -15,6 +15,7 @@ and analysis.pipeline.dependencies follows those imports function by function.
 """
 
 import math
+import re
 from pathlib import Path
 
 from analysis import paths
@@ -179,6 +180,15 @@ def reference_signals(model, check: bool = True, integrator: str = "verlet"):
     return traj, pd.concat(pieces, ignore_index=True), max(overlaps)
 
 
+LOOP_NOTE = "(its loop time"  # the line run_lammps_engine writes for each run: loop_times
+
+
+def loop_times(log_text: str) -> list[float]:
+    """LAMMPS' loop time (s) of each run a step's log reports (run_lammps_engine's line)."""
+    return [float(t) for t in re.findall(
+        rf"^lammps: .*: \d+ steps in (\S+) s {re.escape(LOOP_NOTE)}", log_text, re.MULTILINE)]
+
+
 def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = False,
                       series=None):
     """Render, run and parse LAMMPS in workdir, in the LAMMPS chosen for this process
@@ -201,7 +211,7 @@ def run_lammps_engine(model, workdir, check: bool = True, keep_dumps: bool = Fal
         run.run(workdir, on_step=lambda step: shown.update(step - shown.n), choice=chosen.choice)
     log = Path(workdir) / paths.LAMMPS_LOG
     progress.note(f"lammps: {model.scene.name}: {steps} steps in {dumps.loop_time(log):.3g} s "
-                  f"(its loop time; {log.name} shows the energies and the largest contact force)")
+                  f"{LOOP_NOTE}; {log.name} shows the energies and the largest contact force)")
     start = time.perf_counter()
     traj = dumps.parse(model, workdir, series)
     progress.note(f"lammps: {model.scene.name}: read {traj.time_s.size} frames of its "

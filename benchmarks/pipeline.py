@@ -16,7 +16,8 @@ step and of the processes it waited for (lmp included), exact, and its peak resi
 with the server's preloaded modules (~200 MB) in it; they are used when the log holds as many
 finished steps of the rule as it has benchmark files (one Snakemake invocation), else the
 sampled figures are kept, marked.
-With --doc it also writes the table into the marked block of that Markdown file
+It also sums LAMMPS' own loop time over the runs the steps' logs report (runner.loop_times),
+per step. With --doc it also writes the table into the marked block of that Markdown file
 (docs/performance.md), so that the doc's figures are those of a run, not typed in.
 
 Run: .venv/bin/python benchmarks/pipeline.py [--results results] [--doc docs/performance.md]"""
@@ -32,7 +33,7 @@ import pandas as pd
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from analysis import paths, warm  # noqa: E402
+from analysis import paths, runner, warm  # noqa: E402
 
 BEGIN, END = "<!-- pipeline-benchmark:begin -->", "<!-- pipeline-benchmark:end -->"
 
@@ -76,12 +77,24 @@ def per_rule(table: pd.DataFrame, warm: pd.DataFrame) -> pd.DataFrame:
     return out.sort_values("wall_s", ascending=False)
 
 
+def lammps_loops(results: Path) -> dict[str, tuple[int, float]]:
+    """LAMMPS' own loop time in the steps' logs (runner.loop_times), per log name (the step,
+    e.g. ensembles, accuracy_scene, lammps): runs and seconds."""
+    found: dict[str, tuple[int, float]] = {}
+    for log in sorted((Path(results) / "logs").rglob("*.log")):
+        times = runner.loop_times(log.read_text(errors="replace"))
+        if times:
+            runs, seconds = found.get(log.stem, (0, 0.0))
+            found[log.stem] = (runs + len(times), seconds + sum(times))
+    return dict(sorted(found.items(), key=lambda item: -item[1][1]))
+
+
 def span_s(table: pd.DataFrame) -> float:
     """From the first job's start to the last job's end (s)."""
     return float(table["end"].max() - (table["end"] - table["wall_s"]).min())
 
 
-def markdown(rules: pd.DataFrame, table: pd.DataFrame) -> str:
+def markdown(rules: pd.DataFrame, table: pd.DataFrame, loops: dict) -> str:
     lines = ["| rule | jobs | wall s (sum) | longest job s | CPU s (sum) | peak memory MB |",
              "|---|---:|---:|---:|---:|---:|"]
     for rule, r in rules.iterrows():
@@ -99,6 +112,14 @@ def markdown(rules: pd.DataFrame, table: pd.DataFrame) -> str:
         lines.append("")
     lines.append(f"The pipeline's span, first job's start to last job's end: "
                  f"{span_s(table):.0f} s (run ending {ended}).")
+    if loops:
+        runs = sum(n for n, _ in loops.values())
+        seconds = sum(s for _, s in loops.values())
+        parts = ", ".join(f"{name} {n} run{'s' * (n != 1)} {s:.0f} s"
+                          for name, (n, s) in loops.items())
+        lines.append(f"Of its CPU seconds, LAMMPS' own integration loop (its 'Loop time', as "
+                     f"the steps' logs report it; the cost benchmark's runs not counted): "
+                     f"{runs} runs, {seconds:.0f} s ({parts}).")
     return "\n".join(lines)
 
 
@@ -121,7 +142,7 @@ def main() -> None:
                         "marked block")
     args = parser.parse_args()
     table = jobs(args.results)
-    block = markdown(per_rule(table, warm_steps(args.results)), table)
+    block = markdown(per_rule(table, warm_steps(args.results)), table, lammps_loops(args.results))
     print(block)
     if args.doc:
         write_doc(args.doc, block)

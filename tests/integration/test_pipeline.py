@@ -183,7 +183,9 @@ def test_every_job_leaves_its_benchmark_and_the_summary_counts_them_per_rule(pip
     assert rules.loc["lammps_run", "jobs"] == lammps_runs and (table["wall_s"] > 0).all()
     # the span, from the first job's start to the last one's end, holds the longest job
     assert table["wall_s"].max() <= pipeline_benchmark.span_s(table)
-    assert f"| lammps_run | {lammps_runs} |" in pipeline_benchmark.markdown(rules, table)
+    loops = pipeline_benchmark.lammps_loops(results)
+    assert loops["lammps"][0] == lammps_runs  # one loop line per LAMMPS run of a scene
+    assert f"| lammps_run | {lammps_runs} |" in pipeline_benchmark.markdown(rules, table, loops)
 
 
 def test_the_summary_takes_cpu_and_memory_from_the_warm_log_when_it_holds_every_job(tmp_path):
@@ -204,9 +206,30 @@ def test_the_summary_takes_cpu_and_memory_from_the_warm_log_when_it_holds_every_
     assert rules.loc["reference_run", ["cpu_s", "max_rss_mb", "source"]].tolist() == [
         0.75, 212.5, "warm"]
     assert rules.loc["lammps_run", ["cpu_s", "source"]].tolist() == [0.2, "sampled"]
-    text = pipeline_benchmark.markdown(rules, table)
+    text = pipeline_benchmark.markdown(rules, table, {})
     assert "| reference_run | 2 | 2.0 | 1.0 | 0.8 | 212 |" in text  # exact: no mark
     assert "| lammps_run | 1 | 5.0 | 5.0 | 0.2* | 15* |" in text
+
+
+def test_the_summary_sums_lammps_loop_time_from_the_steps_logs(tmp_path):
+    """LAMMPS' own loop time, per step, from the line the runner writes for each run (and
+    nothing from other lines that name steps and seconds)."""
+    line = "lammps: {}: {} steps in {} s (its loop time; log.lammps shows the energies)\n"
+    for path, text in ((paths.log(tmp_path, "ensembles"),
+                        line.format("a", 1000, 2.5) + line.format("b", 1000, 0.5)
+                        + "reference (verlet): a: 1000 steps of 1e-08 s in 0.05 s\n"),
+                       (paths.log(tmp_path, "lammps", "a"), line.format("a", 10, 1.25)),
+                       (paths.log(tmp_path, "report"), "nothing of LAMMPS\n")):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    loops = pipeline_benchmark.lammps_loops(tmp_path)
+    assert loops == {"ensembles": (2, 3.0), "lammps": (1, 1.25)}
+    import pandas as pd
+    table = pd.DataFrame([{"rule": "lammps_run", "job": "a", "wall_s": 5.0, "cpu_s": 0.2,
+                           "max_rss_mb": 15.0, "end": 16.0}])
+    text = pipeline_benchmark.markdown(pipeline_benchmark.per_rule(
+        table, pipeline_benchmark.warm_steps(tmp_path)), table, loops)
+    assert text.endswith("3 runs, 4 s (ensembles 2 runs 3 s, lammps 1 run 1 s).")
 
 
 @pytest.mark.slow
