@@ -109,12 +109,6 @@ def _peak_reset() -> bool:
         return False
 
 
-def _status_kib(field: str) -> int:
-    """A size from /proc/self/status (kB), e.g. VmHWM (the peak resident size)."""
-    with open("/proc/self/status") as fh:
-        return next(int(line.split()[1]) for line in fh if line.startswith(f"{field}:"))
-
-
 def _reference_worker() -> None:
     """Answer (scene, integrator) requests pickled on stdin one after another, each with a
     JSON Cost line on stdout. Before each run the process resets its peak resident size, so
@@ -136,7 +130,7 @@ def _reference_worker() -> None:
         traj = reference.simulate(model, integrator=integrator)
         total = time.perf_counter() - start
         if reset:
-            peak = _status_kib("VmHWM") * 1024
+            peak = _high_water(psutil.Process())
         else:
             # ru_maxrss (KiB on Linux), the kernel's high-water mark, updated lazily: it can
             # lag the resident size of the moment by a few pages, so the peak is at least that
