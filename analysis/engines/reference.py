@@ -212,6 +212,12 @@ def load_kernel(model: ChainModel) -> None:
                  model.damping is not None)
 
 
+def compiled_here() -> bool:
+    """Whether this process compiled a version of the kernel (numba's cache had none): the
+    compiler's memory (50-80 MB here) then stays resident in the process."""
+    return bool(_integrate.stats.cache_misses)
+
+
 # Wall time between returns to Python (Ctrl-C, checks, progress): a fixed number of steps
 # took 0.1 s on 33 bodies but seconds on thousands, and Ctrl-C waits for the chunk to end.
 CHUNK_S = 0.1

@@ -110,19 +110,25 @@ def _peak_reset() -> bool:
 
 
 def _reference_worker() -> None:
-    """Answer (scene, integrator) requests pickled on stdin one after another, each with a
-    JSON Cost line on stdout. Before each run the process resets its peak resident size, so
-    the peak is that run's (the interpreter and numba included); where it cannot, it answers
-    one request and exits, and ReferenceWorker starts a fresh process for the next."""
+    """Answer (scene, integrator, compiled_ok) requests pickled on stdin one after another,
+    each with a JSON Cost line on stdout. Before each run the process resets its peak resident
+    size, so the peak is that run's (the interpreter and numba included); where it cannot, it
+    answers one request and exits ("last" in its answer says so), and ReferenceWorker
+    starts a fresh process for the next. A process that had to compile the kernel (an empty
+    numba cache) holds the compiler's memory: unless compiled_ok, it answers
+    {"compiled": true} and exits, and the next process loads the kernel from the cache."""
     from analysis.engines import reference
     from analysis.model import chain
     while True:
         try:
-            scene, integrator = pickle.load(sys.stdin.buffer)
+            scene, integrator, compiled_ok = pickle.load(sys.stdin.buffer)
         except EOFError:
             return
         # numba's cache, loaded once per process (for the scene's effects): not the run's set-up
         reference.load_kernel(chain.build(scene))
+        if reference.compiled_here() and not compiled_ok:
+            print(json.dumps({"compiled": True, "last": True}), flush=True)
+            return
         reset = _peak_reset()
         base = psutil.Process().memory_info().rss
         start = time.perf_counter()
@@ -140,7 +146,7 @@ def _reference_worker() -> None:
         print(json.dumps({"n_bodies": model.n_bodies, "steps": traj.steps,
                           "outputs": int(traj.time_s.size), "loop_s": traj.wall_clock_s,
                           "setup_s": total - traj.wall_clock_s, "peak_rss": peak,
-                          "base_rss": base}), flush=True)
+                          "base_rss": base, "last": not reset}), flush=True)
         del model, traj
         if not reset:
             return
@@ -171,16 +177,25 @@ class ReferenceWorker:
             self._proc = None
 
     def measure(self, scene: Scene, integrator: str = "verlet") -> Cost:
-        """Run the scene in the reference integrator in the worker process."""
-        if self._proc is not None and self._proc.poll() is not None:
-            self.close()
+        """Run the scene in the reference integrator in the worker process (in a second one
+        if the first had to compile the kernel; a second compiling too, where numba's cache
+        cannot be written, measures with the compiler's memory in its peak)."""
+        got = self._request(scene, integrator, compiled_ok=False)
+        if got.pop("compiled", False):
+            got = self._request(scene, integrator, compiled_ok=True)
+        return Cost(engine="reference", ranks=1, scene=scene.name, dumps=got["outputs"] > 2,
+                    render_s=0.0, output_s=0.0, pair_s=0.0, modify_s=0.0, comm_s=0.0,
+                    lammps_bytes=0.0, dump_bytes=0, **got)
+
+    def _request(self, scene: Scene, integrator: str, compiled_ok: bool) -> dict:
+        """The worker's answer (started if none runs): a measurement, or {"compiled": true}."""
         if self._proc is None:
             self._errors = tempfile.TemporaryFile()
             self._proc = subprocess.Popen([sys.executable, "-c", self.CODE], cwd=paths.REPO,
                                           stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                           stderr=self._errors)
         try:
-            pickle.dump((scene, integrator), self._proc.stdin)
+            pickle.dump((scene, integrator, compiled_ok), self._proc.stdin)
             self._proc.stdin.flush()
         except BrokenPipeError:
             pass  # it ended: its error text follows
@@ -193,9 +208,9 @@ class ReferenceWorker:
             raise EngineError(f"reference measurement of {scene.name} failed: "
                               f"{(text or ['(no error text)'])[-1]}")
         got = json.loads(line)
-        return Cost(engine="reference", ranks=1, scene=scene.name, dumps=got["outputs"] > 2,
-                    render_s=0.0, output_s=0.0, pair_s=0.0, modify_s=0.0, comm_s=0.0,
-                    lammps_bytes=0.0, dump_bytes=0, **got)
+        if got.pop("last"):  # it ends after this answer
+            self.close()
+        return got
 
 
 def measure_reference(scene: Scene, integrator: str = "verlet") -> Cost:

@@ -67,3 +67,20 @@ def test_one_worker_gives_each_run_its_own_peak_and_survives_a_failure():
                                               r"solitary_32 failed: KeyError: 'leapfrog'"):
             worker.measure(small, integrator="leapfrog")
         assert worker.measure(small).steps == 1000
+
+
+@pytest.mark.slow
+def test_a_worker_that_compiled_the_kernel_does_not_measure(tmp_path, monkeypatch):
+    """In a fresh clone numba's cache is empty: the worker that compiles the kernel keeps the
+    compiler's memory (50-80 MB), so a second process, loading it from the cache, measures,
+    and the run's memory before it is that of a process that found the cache full."""
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))  # the workers' cache: empty
+    small = scaling.uniform_chain(32, 1000)
+    with scaling.ReferenceWorker() as worker:
+        after_compiling = worker.measure(small)
+    with scaling.ReferenceWorker() as worker:  # the cache full now
+        from_cache = worker.measure(small)
+    # 20 MB: two processes that loaded the same modules and kernel differ by a few MB; one
+    # holding the compiler is 50-80 MB above (52 MB here; 238 MB against 161 MB in a pipeline)
+    assert abs(after_compiling.base_rss - from_cache.base_rss) < 20e6
+    assert after_compiling.steps == from_cache.steps == 1000
