@@ -203,12 +203,23 @@ def dump_cost(sizes, repeats: int, bare: dict, rows: list) -> None:
           "interval; read: dumps.parse, MDAnalysis and pandas)")
 
 
+def positive(text: str) -> int:
+    """A whole number of at least 1 (argparse type: a bad one is a one-line usage error)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number of at least 1")
+    return value
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, help="write every measurement as CSV here")
-    parser.add_argument("--repeats", type=int, default=1,
+    parser.add_argument("--repeats", type=positive, default=1,
                         help="runs per figure, the fastest kept (default 1; 3 on the paper chain)")
-    parser.add_argument("--sizes", type=int, nargs="+", default=list(SIZES),
+    parser.add_argument("--sizes", type=positive, nargs="+", default=list(SIZES),
                         help=f"chain lengths in beads (default {' '.join(map(str, SIZES))})")
     args = parser.parse_args(argv)
     if os.environ.pop(paths.LMP_VARIABLE, None):
@@ -229,4 +240,7 @@ def main(argv=None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except KeyboardInterrupt:  # the worker and LAMMPS, in this process group, end with it
+        sys.exit("interrupted")

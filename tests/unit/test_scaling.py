@@ -2,8 +2,12 @@
 measurements, in processes of their own, against the cost estimates that refuse runs:
 tests/integration/test_scaling.py)."""
 
+import subprocess
+import sys
+
 import pytest
 
+from analysis import paths
 from analysis.engines import scaling
 from analysis.engines.lammps import render
 from analysis.errors import InputError
@@ -39,3 +43,13 @@ Other   |            | 0.03737    |            |       |  4.72
 """
     assert scaling.log_timings(log) == {"Pair": 0.25, "Output": 0.1, "Other": 0.03737}
     assert scaling.log_memory(log) == 5.25 * 2**20
+
+
+@pytest.mark.parametrize("option", [["--sizes", "32", "0"], ["--repeats", "two"]])
+def test_the_cost_benchmark_refuses_a_bad_count_in_one_line(option):
+    done = subprocess.run([sys.executable, str(paths.REPO / "benchmarks/scale.py"), *option],
+                          capture_output=True, text=True, cwd=paths.REPO)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.splitlines()[-1] == (
+        f"scale.py: error: argument {option[0]}: {option[-1]!r} is not a whole number of at "
+        "least 1")
