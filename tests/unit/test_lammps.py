@@ -206,13 +206,12 @@ def test_a_slim_run_dumps_only_its_series(make_model, tmp_path):
 
 def _dump_frames(traj, model, series) -> tuple[str, str]:
     """The text LAMMPS writes for a slim run of series (dump custom id z vz f_wall[4], sorted
-    by id; dump local of the pairs in the group), from a trajectory, at %.17g."""
+    by id, without frame headers; dump local of the pairs in the group), from a trajectory,
+    at %.17g."""
     atoms, contacts = [], []
     box = "ITEM: BOX BOUNDS ff ff mm\n-1 1\n-1 1\n-1 1\n"
     step_of = np.rint(traj.time_s / model.scene.run.timestep).astype(int)
     for i, step in enumerate(step_of):
-        atoms.append(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(series.bodies)}\n{box}"
-                     "ITEM: ATOMS id z vz f_wall[4]\n")
         for b in series.bodies:
             wall = traj.wall_force_N[i] if b == model.n_bodies - 1 else 0.0
             atoms.append(f"{b + 1} {traj.position_m[i, b]:.17g} {traj.velocity_m_s[i, b]:.17g} "
@@ -237,14 +236,24 @@ def test_a_slim_run_reads_back_its_series_exactly_and_nan_elsewhere(make_model, 
     for name in ("time_s", "position_m", "velocity_m_s", "contact_force_N", "wall_force_N"):
         np.testing.assert_array_equal(getattr(read, name), getattr(want, name), err_msg=name)
     assert np.isnan(read.position_m[:, 2]).all() and np.isnan(read.contact_force_N[:, 1]).all()
-    # a dump cut short, or of other atoms, is one line naming the file
+    # a dump cut short (between rows, or inside one), of other atoms, or holding text, is
+    # one line naming the file
+    frames = traj.time_s.size
     short, other = tmp_path / "short.dump", tmp_path / "other.dump"
-    short.write_text(atoms[: len(atoms) // 2])
+    rows = atoms.splitlines(keepends=True)
+    short.write_text("".join(rows[:-1]))
+    with pytest.raises(EngineError, match=f"short.dump: {len(rows) - 1} rows, not the "
+                                          f"{frames} frames of the 7 atoms"):
+        dumps.read_written_atoms(short, series, True, frames)
+    short.write_text(atoms[: atoms.rindex(" ")])  # the last row's wall force cut off
+    with pytest.raises(EngineError, match="short.dump: rows that are not 4 numbers each"):
+        dumps.read_written_atoms(short, series, True, frames)
+    short.write_text(atoms.replace(" ", " x", 1))
+    with pytest.raises(EngineError, match="short.dump: rows that are not 4 numbers each"):
+        dumps.read_written_atoms(short, series, True, frames)
     other.write_text(atoms.replace("\n9 ", "\n8 "))  # the bottom bead's rows, of atom 8
-    with pytest.raises(EngineError, match="short.dump: not frames of the 7 atoms"):
-        dumps.read_written_atoms(short, series, True)
     with pytest.raises(EngineError, match="other.dump: its rows are not atoms"):
-        dumps.read_written_atoms(other, series, True)
+        dumps.read_written_atoms(other, series, True, frames)
 
 
 def test_the_contact_dump_reads_its_frames_rows_and_refuses_a_cut_one(tmp_path):
@@ -259,7 +268,8 @@ def test_the_contact_dump_reads_its_frames_rows_and_refuses_a_cut_one(tmp_path):
         + "".join(f"{a} {b} {f:.17g} \n" for a, b, f in rows) for step, rows in frames)
     path = tmp_path / "contacts.dump"
     path.write_text(text)
-    table = dumps.read_contacts(path)
+    steps, table = dumps.read_contacts(path)
+    assert steps.tolist() == [0, 10, 20]
     assert table.values.tolist() == [[0, 3, 2, 0.1], [0, 2, 1, 1 / 3], [20, 4, 3, 2.5e-300]]
     assert table[["step", "atom_1", "atom_2"]].dtypes.map(lambda d: d.kind == "i").all()
     cut = tmp_path / "cut.dump"
@@ -267,7 +277,7 @@ def test_the_contact_dump_reads_its_frames_rows_and_refuses_a_cut_one(tmp_path):
     with pytest.raises(EngineError, match="cut.dump: its last frame ends before its 1 entries"):
         dumps.read_contacts(cut)
     cut.write_text(text.replace("\n2 1 ", "\n2 x "))  # a row that is not numbers
-    with pytest.raises(EngineError, match="cut.dump: text that is not numbers where its frames"):
+    with pytest.raises(EngineError, match="cut.dump: rows that are not 3 numbers each"):
         dumps.read_contacts(cut)
     cut.write_text(text[: text.index("ITEM: BOX")])  # the first frame's header cut
     with pytest.raises(EngineError, match="cut.dump: not the frames of a LAMMPS 'dump local'"):

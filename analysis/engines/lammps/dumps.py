@@ -6,19 +6,23 @@
   float64; the wall's force on the bottom bead (fix wall/gran ... contacts, column 4 = fz)
   likewise. ``convert_units=False``: the dump is in SI and MDAnalysis must not rescale it.
 - The per-contact dump (compute pair/local force + property/local patom1 patom2, dump
-  local): each frame's rows found from its header, all parsed at once by numpy into a pandas
-  table. Its rows are unordered; they are joined on the atom ids.
+  local): each frame's rows found from its header, all parsed at once into a pandas table.
+  Its rows are unordered; they are joined on the atom ids.
   Contact c joins atoms c+1 and c+2 (bodies c and c+1); a contact not listed carries 0.
 - The wall force's running maximum over every step, and its step, are in the log: the wall
   block (templates/effects/wall.lmp.j2) tracks them inside the run and prints them at its
   last step. Without a wall both are 0 (the force on a missing wall is 0 at every step).
 - A slim run's dumps (analysis.engines.lammps.Series) hold only its bodies' rows (id, z, vz,
-  wall force) and their contacts. Its frames all have the same rows, so the per-atom dump is
-  read with numpy as one table (no MDAnalysis, which needs x, y, z and is most of the time a
-  full run's reading takes); the per-contact dump as above. The bodies and contacts not
-  written are NaN.
+  wall force) and their contacts. Its frames all have the same rows, so its per-atom dump is
+  written without frame headers and read as one table (no MDAnalysis, which needs x, y, z and
+  is most of the time a full run's reading takes); its steps are the per-contact dump's. The
+  bodies and contacts not written are NaN.
+- Numbers are parsed by pandas' C reader, whose float converter is fast_float's (pandas >= 3;
+  pandas-dev/pandas#64666): correctly rounded, so every %.17g double comes back bit for bit,
+  at about 3x the speed of numpy's text parser.
 """
 
+import io
 import re
 import warnings
 from collections.abc import Callable
@@ -58,48 +62,47 @@ def read_atoms(path, n_bodies: int, has_wall: bool, on_frame: Callable[[], None]
     return np.array(steps), np.array(z), np.array(vz), np.array(wall)
 
 
-ATOMS_HEADER = 9  # lines before a frame's rows in a per-atom dump: ITEM: TIMESTEP ... ITEM: ATOMS
-
-
-def read_written_atoms(path, series: Series, has_wall: bool):
-    """Steps, z (m), vz (m/s) (the bodies not written NaN) and wall force (N) per frame from
-    a slim run's per-atom dump (rows id, z, vz[, wall force] of series.bodies, by id)."""
-    lines = np.array(Path(path).read_text().splitlines(), dtype=object)
+def read_written_atoms(path, series: Series, has_wall: bool, frames: int):
+    """z (m), vz (m/s) (the bodies not written NaN) and wall force (N) per frame from a slim
+    run's per-atom dump of that many frames (no frame headers; rows id, z, vz[, wall force]
+    of series.bodies, by id)."""
     rows, columns = len(series.bodies), 3 + has_wall
-    size = ATOMS_HEADER + rows
-    frames = lines.reshape(-1, size) if lines.size % size == 0 else None
-    if (frames is None or not frames.size or any(frames[:, 0] != "ITEM: TIMESTEP")
-            or any(frames[:, 3] != str(rows))):
-        raise EngineError(f"{path}: not frames of the {rows} atoms the slim run writes")
-    table = _numbers(path, frames[:, ATOMS_HEADER:].ravel(), frames.shape[0] * rows * columns)
-    table = table.reshape(len(frames), rows, columns)
+    table = _table(path, path, columns)
+    if table.shape[0] != frames * rows:
+        raise EngineError(f"{path}: {table.shape[0]} rows, not the {frames} frames of the "
+                          f"{rows} atoms the slim run writes")
+    table = table.reshape(frames, rows, columns)
     ids = [atom_id(b) for b in series.bodies]
     if not (table[:, :, 0] == ids).all():
         raise EngineError(f"{path}: its rows are not atoms {ids} in order")
     z, vz = (spread(table[:, :, i], series.bodies, series.n_bodies) for i in (1, 2))
-    wall = table[:, -1, 3] if has_wall else np.zeros(len(frames))
-    return frames[:, 1].astype(int), z, vz, wall
+    wall = table[:, -1, 3] if has_wall else np.zeros(frames)
+    return z, vz, wall
 
 
 LOCAL_HEADER = 9  # lines before a frame's rows in a 'dump local' file: ITEM: TIMESTEP ... ITEM: ENTRIES
+NAN_TEXT = ["nan", "-nan", "inf", "-inf"]  # how C's printf writes a non-finite double
 
 
-def _numbers(path, lines, count: int) -> np.ndarray:
-    """The count numbers of these lines (whitespace-separated), parsed in C by numpy
-    (strtod: every %.17g double back bit for bit); EngineError unless they are count numbers."""
+def _table(path, source, columns: int) -> np.ndarray:
+    """(rows, columns) numbers of source (a path, or a text stream of path's rows), rows of
+    whitespace-separated numbers; EngineError naming path unless every row has columns
+    numbers. Only C's words for non-finite numbers are NaN or inf: a missing number is an
+    error, not a NaN."""
     try:
-        values = np.fromstring(" ".join(lines), dtype=float, sep=" ")
-    except ValueError:  # text that is not a number
-        values = None
-    if values is None or values.size != count:
-        found = "text that is not numbers" if values is None else f"{values.size} numbers"
-        raise EngineError(f"{path}: {found} where its frames hold {count} numbers")
-    return values
+        return pd.read_csv(source, sep=r"\s+", header=None, names=range(columns), dtype=float,
+                           keep_default_na=False, na_values=NAN_TEXT).to_numpy()
+    except pd.errors.EmptyDataError:
+        return np.empty((0, columns))
+    except (ValueError, pd.errors.ParserError) as exc:  # text, a row short or long
+        raise EngineError(f"{path}: rows that are not {columns} numbers each "
+                          f"({str(exc).strip().splitlines()[-1]})") from None
 
 
-def read_contacts(path) -> pd.DataFrame:
-    """Long table (step, atom_1, atom_2, force_N) of a 'dump local' file, each frame's rows
-    found from its header (its step and number of entries) and all parsed at once."""
+def read_contacts(path) -> tuple[np.ndarray, pd.DataFrame]:
+    """The steps of a 'dump local' file's frames, and its long table (step, atom_1, atom_2,
+    force_N), each frame's rows found from its header (its step and number of entries) and
+    all parsed at once."""
     lines = np.array(Path(path).read_text().splitlines(), dtype=object)
     starts = np.flatnonzero(lines == "ITEM: TIMESTEP")
     heads = starts + LOCAL_HEADER - 1
@@ -112,9 +115,10 @@ def read_contacts(path) -> pd.DataFrame:
     rows = np.repeat(heads + 1 - before, counts) + np.arange(counts.sum())
     if rows.size and rows[-1] >= lines.size:
         raise EngineError(f"{path}: its last frame ends before its {counts[-1]} entries")
-    values = _numbers(path, lines[rows], 3 * counts.sum()).reshape(-1, 3)
-    return pd.DataFrame({"step": np.repeat(steps, counts), "atom_1": values[:, 0].astype(int),
-                         "atom_2": values[:, 1].astype(int), "force_N": values[:, 2]})
+    values = _table(path, io.StringIO("\n".join(lines[rows])), 3)
+    return steps, pd.DataFrame({"step": np.repeat(steps, counts),
+                                "atom_1": values[:, 0].astype(int),
+                                "atom_2": values[:, 1].astype(int), "force_N": values[:, 2]})
 
 
 def contact_matrix(table: pd.DataFrame, steps: np.ndarray, n_bodies: int) -> np.ndarray:
@@ -142,26 +146,32 @@ def read(model: ChainModel, atoms_path, contacts_path, wall_clock_s: float,
     run = model.scene.run
     frames = run.steps // run.steps_per_output + 1
     has_wall = model.wall is not None
+    expected = np.arange(0, run.steps + 1, run.steps_per_output)
     with progress.bar(2 * frames, f"reading {model.scene.name}'s dumps", "frame") as shown:
         if series is None:
             steps, z, vz, wall = read_atoms(atoms_path, model.n_bodies, has_wall, shown.update)
+            _check_steps(atoms_path, steps, expected)
         else:
-            steps, z, vz, wall = read_written_atoms(atoms_path, series, has_wall)
+            z, vz, wall = read_written_atoms(atoms_path, series, has_wall, frames)
             shown.update(frames)
-        table = read_contacts(contacts_path)
+        steps, table = read_contacts(contacts_path)
+        _check_steps(contacts_path, steps, expected)
         shown.update(frames)
-    expected = np.arange(0, run.steps + 1, run.steps_per_output)
-    if not np.array_equal(steps, expected):
-        raise EngineError(f"{atoms_path}: dumped steps {steps[:3]}...{steps[-1:]} are not "
-                          f"0, {run.steps_per_output}, ..., {run.steps}")
     forces = contact_matrix(table, steps, model.n_bodies)
     if series is not None:  # the contacts not written NaN, as the bodies
         forces = spread(forces[:, list(series.contacts)], series.contacts, model.n_bodies - 1)
-    return Trajectory(engine="lammps", time_s=steps * run.timestep, position_m=z,
+    return Trajectory(engine="lammps", time_s=expected * run.timestep, position_m=z,
                       velocity_m_s=vz, contact_force_N=forces, wall_force_N=wall,
                       timestep_s=run.timestep, steps=run.steps, wall_clock_s=wall_clock_s,
                       wall_force_max_N=wall_max[0],
                       wall_force_max_time_s=wall_max[1] * run.timestep)
+
+
+def _check_steps(path, steps: np.ndarray, expected: np.ndarray) -> None:
+    """EngineError unless a dump's frames are at the expected steps."""
+    if not np.array_equal(steps, expected):
+        raise EngineError(f"{path}: dumped steps {steps[:3]}...{steps[-1:]} are not "
+                          f"{', '.join(map(str, expected[:2]))}, ..., {expected[-1]}")
 
 
 def loop_time(log_path: Path) -> float:
