@@ -306,3 +306,22 @@ def test_a_slim_run_is_checked_on_what_it_wrote_and_its_thermo_energy(make_model
     broken.contact_force_N[50, series.contacts[-1]] = np.nan
     with pytest.raises(RunError, match=r"t = 5e-05 s .*not finite"):
         health.check_written(model, broken, series, thermo)
+
+
+def test_the_dump_reader_gives_back_every_printed_double_bit_for_bit(tmp_path):
+    """dumps._table on doubles of every magnitude printed at %.17g (LAMMPS' dump format here),
+    subnormals, signed zeros and C's non-finite words included: every value back bit for bit.
+    A parser that is not correctly rounded misses some: pandas' own before fast_float was off
+    by an ulp on ~12 % of long-mantissa values (pandas-dev/pandas#66010)."""
+    rng = np.random.default_rng(2006)
+    values = np.concatenate([
+        rng.uniform(-1.0, 1.0, 30_000) * 10.0 ** rng.integers(-320, 308, 30_000),
+        rng.standard_normal(30_000), [0.0, -0.0, 5e-324, -2.2250738585072014e-308,
+                                      1.7976931348623157e308, np.nan, np.inf, -np.inf]])
+    values = np.concatenate([values, [0.0] * (-values.size % 3)]).reshape(-1, 3)
+    path = tmp_path / "numbers.dump"
+    path.write_text("".join(" ".join(f"{x:.17g}" for x in row) + " \n" for row in values))
+    read = dumps._table(path, path, 3)
+    finite = np.isfinite(values)
+    assert (read[finite].view(np.int64) == values[finite].view(np.int64)).all()
+    np.testing.assert_array_equal(read[~finite], values[~finite])  # nan, inf, -inf

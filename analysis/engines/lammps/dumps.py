@@ -17,8 +17,8 @@
   written without frame headers and read as one table (no MDAnalysis, which needs x, y, z and
   is most of the time a full run's reading takes); its steps are the per-contact dump's. The
   bodies and contacts not written are NaN.
-- Numbers are parsed by pandas' C reader, whose float converter is fast_float's (pandas >= 3;
-  pandas-dev/pandas#64666): correctly rounded, so every %.17g double comes back bit for bit,
+- Numbers are parsed by pandas' C reader, whose float converter is fast_float's (pandas >= 3.1;
+  pandas-dev/pandas#64432): correctly rounded, so every %.17g double comes back bit for bit,
   at about 3x the speed of numpy's text parser.
 """
 
@@ -81,14 +81,13 @@ def read_written_atoms(path, series: Series, has_wall: bool, frames: int):
 
 
 LOCAL_HEADER = 9  # lines before a frame's rows in a 'dump local' file: ITEM: TIMESTEP ... ITEM: ENTRIES
-NAN_TEXT = ["nan", "-nan", "inf", "-inf"]  # how C's printf writes a non-finite double
+NAN_TEXT = ["nan", "-nan"]  # how C's printf writes a NaN (inf and -inf are numbers to the parser)
 
 
 def _table(path, source, columns: int) -> np.ndarray:
     """(rows, columns) numbers of source (a path, or a text stream of path's rows), rows of
     whitespace-separated numbers; EngineError naming path unless every row has columns
-    numbers. Only C's words for non-finite numbers are NaN or inf: a missing number is an
-    error, not a NaN."""
+    numbers. Only C's words for NaN are NaN: a missing number is an error, not a NaN."""
     try:
         return pd.read_csv(source, sep=r"\s+", header=None, names=range(columns), dtype=float,
                            keep_default_na=False, na_values=NAN_TEXT).to_numpy()
