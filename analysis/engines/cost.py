@@ -12,8 +12,8 @@ The figures are measured on this project's 2-core machine by benchmarks/scale.py
   time), where they were 20-32 % before they were made cheap (docs/performance.md);
   each dump frame ~3-4 us per body to write and ~6-7 us per body to read back
   (dumps.parse; a slim run's bodies, read without MDAnalysis, ~2 and ~0.7 us per written
-  body: analysis.engines.lammps.Series); set-up ~0.2 s plus ~20 us per body (rendering the data file, read_data,
-  neighbour lists). Two MPI ranks gave 0.3-1.5x the speed of one on this shared machine;
+  body: analysis.engines.lammps.Series); set-up ~0.2 s plus ~20 us per body (rendering the
+  data file, read_data, neighbour lists). Two MPI ranks gave 0.3-1.5x the speed of one on this shared machine;
   the estimates assume one. Memory: ~50 MB for the process (the wheel's Python launcher
   and lmp), ~1 kB per atom, 8 bytes per step for the wall's running maximum (fix vector),
   and ~200 bytes per sampled value while the dumps are read (pandas and MDAnalysis
