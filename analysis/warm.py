@@ -117,9 +117,10 @@ PRELOAD = ("numpy", "scipy.integrate", "scipy.ndimage", "scipy.signal", "scipy.s
 
 def preload() -> None:
     """Import what the steps import, once for every child. The numba kernels are not loaded
-    here: in a fresh clone that would compile every version before the first job could start
-    (25 s on one core, measured); each child loads the versions it runs, from numba's cache
-    once the first has compiled them."""
+    here: in a fresh clone that would compile them before the first job could start (9.3 s on
+    one core, measured: the reference kernel's undamped and damped versions and the adaptive
+    integrator's functions); each child loads the ones it runs, from numba's cache once the
+    first has compiled them."""
     import importlib
 
     import matplotlib

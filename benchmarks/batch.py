@@ -49,10 +49,8 @@ def arrangements(count: int, steel: int = 22, ptfe: int = 10, seed: int = 12) ->
 
 def bare_single(model):
     """The single-chain kernel's arguments for one sample at the end (no output in the loop)."""
-    run, n = model.scene.run, model.n_bodies
-    wall, body_force = model.wall, model.body_force()
-    return (model.mass, model.radius, model.contact_stiffness, wall.stiffness if wall else None,
-            body_force, None, 0.0, run.timestep, np.ones(1)), run.steps, n  # None, 0: undamped
+    return ((*reference.kernel_arguments(model), np.ones(1)), model.scene.run.steps,
+            model.n_bodies)
 
 
 def single_loop(models) -> float:
@@ -86,7 +84,7 @@ def main(count: int = 64, repeats: int = 7) -> None:
     print(f"{count} random arrangements of 22 steel + 10 PTFE, {models[0].n_bodies} bodies, "
           f"{steps} steps each; {repeats} calls per variant; {numba.config.NUMBA_NUM_THREADS} "
           f"threads available")
-    reference.load_kernel(models[0])
+    reference.load_kernel()
     base = measure("single-chain kernel, loop (bare step)", lambda: single_loop(models), chain_steps,
                    repeats)
     measure("reference.simulate, loop (samples, not kept)", lambda: simulate_loop(models),

@@ -59,39 +59,36 @@ def _forces(z, v, contact_length, k, k_wall, bottom_radius, gamma, gamma_wall, g
     loop, no edge cases).
 
     contact_length[c] = radius[c] + radius[c+1]: delta_c = contact_length[c] - (z[c] - z[c+1]),
-    d(delta_c)/dt = v[c+1] - v[c]. k_wall is None without a wall, gamma None without damping:
-    numba compiles one version per case with the absent terms left out (a runtime flag would
-    cost a third of the step)."""
+    d(delta_c)/dt = v[c+1] - v[c]. Without a wall k_wall and gamma_wall are 0, whose force is
+    exactly 0 (+0, or -0 with damping). gamma is None without damping: numba compiles one
+    version for each case, the damping terms left out of the other (a runtime flag cost a
+    third of the step, measured: 48 -> 65 ns on the 33-body chain), so a fresh clone compiles
+    two versions, whatever the scenes' effects."""
     n = z.size
     power = 0.0
     if gamma is None:
         for c in range(n - 1):
             g[c + 1] = hertz_force(k[c], contact_length[c] - (z[c] - z[c + 1]))
+        wall = hertz_force(k_wall, bottom_radius - z[n - 1])
     else:
         for c in range(n - 1):
             rate = v[c + 1] - v[c]
             force, excess = damped_force(k[c], gamma[c], contact_length[c] - (z[c] - z[c + 1]), rate)
             g[c + 1] = force
             power += excess * rate
-    wall = 0.0
-    if k_wall is not None:
-        if gamma is None:
-            wall = hertz_force(k_wall, bottom_radius - z[n - 1])
-        else:
-            wall, excess = damped_force(k_wall, gamma_wall, bottom_radius - z[n - 1], -v[n - 1])
-            power -= excess * v[n - 1]
+        wall, excess = damped_force(k_wall, gamma_wall, bottom_radius - z[n - 1], -v[n - 1])
+        power -= excess * v[n - 1]
     g[n] = wall
     return wall, power
 
 
 @njit(cache=True, inline="always")
 def net_force(g, body_force, i):
-    """The net force on body i (N) from _forces' g, plus its body force unless body_force is
-    None (then compiled out). The same arithmetic as summing per body: g[1] - g[0] = g[1]
-    exactly, since g[0] = 0."""
-    if body_force is not None:
-        return g[i + 1] - g[i] + body_force[i]
-    return g[i + 1] - g[i]
+    """The net force on body i (N) from _forces' g, plus its body force (0 for a body
+    without one: g[i + 1] - g[i] is never -0, as the forces in g are +0 or more, so adding
+    0 changes no bit). The same arithmetic as summing per body: g[1] - g[0] = g[1] exactly,
+    since g[0] = 0."""
+    return g[i + 1] - g[i] + body_force[i]
 
 
 @njit(cache=True, inline="always")
@@ -193,23 +190,29 @@ def _integrate(z, v, f, g, mass, radius, k, k_wall, body_force, gamma, gamma_wal
     peak[0], peak[1], peak[2] = largest, at, dissipated
 
 
+def kernel_arguments(model: ChainModel) -> tuple:
+    """_integrate's arguments that hold the model (mass to gamma_wall) and its timestep. An
+    absent wall has stiffness 0 (and damping 0) and absent body forces are 0, which change
+    no force (_forces, net_force); gamma is None without damping. So every model takes one
+    of two compiled versions, undamped or damped (load_kernel)."""
+    wall, damping = model.wall, model.damping
+    body_force = model.body_force()
+    return (model.mass, model.radius, model.contact_stiffness,
+            wall.stiffness if wall else 0.0,
+            np.zeros(model.n_bodies) if body_force is None else body_force,
+            damping.contact if damping else None,
+            damping.wall if damping and wall else 0.0, model.scene.run.timestep)
+
+
 @cache
-def _load_kernel(has_wall: bool, has_body_force: bool, has_damping: bool = False) -> None:
-    """Call the kernel once on a 2-body problem of the same types, so numba loads (or
-    compiles) that version before the timed run: wall_clock_s then measures the integration
+def load_kernel(damped: bool = False) -> None:
+    """Call the kernel's version (undamped or damped) once on a 2-body problem, so numba
+    loads (or compiles) it before the timed run: wall_clock_s then measures the integration
     alone."""
     two, one = np.ones(2), np.ones(1)
-    _integrate(two.copy(), two.copy(), np.zeros(2), np.zeros(3), two, two, one,
-               1.0 if has_wall else None, two if has_body_force else None,
-               one if has_damping else None, 0.0, 1e-9, np.ones(1),
-               0, 1, 1, np.zeros(3), 0, np.empty((1, 2)), np.empty((1, 2)), np.empty((1, 1)),
-               np.empty(1), np.empty(1))
-
-
-def load_kernel(model: ChainModel) -> None:
-    """Load (or compile) the kernel's version for this model's effects."""
-    _load_kernel(model.wall is not None, model.body_force() is not None,
-                 model.damping is not None)
+    _integrate(two.copy(), two.copy(), np.zeros(2), np.zeros(3), two, two, one, 1.0, two,
+               one if damped else None, 0.0, 1e-9, np.ones(1), 0, 1, 1, np.zeros(3), 0,
+               np.empty((1, 2)), np.empty((1, 2)), np.empty((1, 1)), np.empty(1), np.empty(1))
 
 
 def compiled_here() -> bool:
@@ -258,14 +261,11 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
     rows = n_samples if keep_trajectory else most + 1
     out_z, out_v = np.empty((rows, n)), np.empty((rows, n))
     out_fc, out_fw, out_d = np.empty((rows, n - 1)), np.empty(rows), np.empty(rows)
-    wall, damping = model.wall, model.damping
+    damping = model.damping
     if integrator != "verlet":
         model.require_elastic(f"the {integrator} integrator", "use --integrator verlet")
-    body_force = model.body_force()
     z, v, f, g = model.position.copy(), model.velocity.copy(), np.zeros(n), np.zeros(n + 1)
-    fixed = (model.mass, model.radius, model.contact_stiffness,
-             wall.stiffness if wall else None, body_force,
-             damping.contact if damping else None, damping.wall if damping else 0.0, run.timestep)
+    fixed = kernel_arguments(model)
     weights = np.array(SUBSTEPS[integrator])
     peak = np.zeros(3)
     steps = np.arange(n_samples) * run.steps_per_output
@@ -281,7 +281,7 @@ def simulate(model: ChainModel, on_chunk: Callable[[Trajectory, int], None] | No
                           integrator=integrator,
                           dissipated_J=out_d[:used].copy() if damping else None)
 
-    load_kernel(model)
+    load_kernel(damping is not None)
     elapsed, first, traj = 0.0, 0, None
     while first < n_samples:
         stop = min(n_samples, first + per_chunk)

@@ -124,8 +124,8 @@ def _reference_worker() -> None:
             scene, integrator, compiled_ok = pickle.load(sys.stdin.buffer)
         except EOFError:
             return
-        # numba's cache, loaded once per process (for the scene's effects): not the run's set-up
-        reference.load_kernel(chain.build(scene))
+        # numba's cache, loaded once per process: not the run's set-up
+        reference.load_kernel()
         if reference.compiled_here() and not compiled_ok:
             print(json.dumps({"compiled": True, "last": True}), flush=True)
             return

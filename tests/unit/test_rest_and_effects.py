@@ -51,11 +51,10 @@ def _net_force(model, position, velocity=None):
     integrator's own force routine."""
     n = model.n_bodies
     g = np.empty(n + 1)
-    wall, body, damping = model.wall, model.body_force(), model.damping
+    _, radius, k, k_wall, body, gamma, gamma_wall, _ = reference.kernel_arguments(model)
     velocity = np.zeros(n) if velocity is None else velocity
-    reference._forces(position, velocity, model.radius[:-1] + model.radius[1:],
-                      model.contact_stiffness, wall.stiffness if wall else None, model.radius[-1],
-                      damping.contact if damping else None, damping.wall if damping else 0.0, g)
+    reference._forces(position, velocity, radius[:-1] + radius[1:], k, k_wall, radius[-1],
+                      gamma, gamma_wall, g)
     return np.array([reference.net_force(g, body, i) for i in range(n)])
 
 
@@ -108,3 +107,21 @@ def test_damping_term_is_the_lammps_viscoelastic_law(make_model):
     expected = np.r_[contact, wall] - np.r_[0.0, contact]
     # The same formula in another order of operations: a few roundings of ~1e-16 each.
     np.testing.assert_allclose(force, expected, rtol=1e-12, atol=1e-9)
+
+
+def test_every_mix_of_effects_runs_on_one_of_two_compiled_kernels(make_model):
+    """An absent wall (stiffness 0) or absent body forces (0) change no force, so every mix of
+    wall, gravity and magnet takes the undamped kernel and every damped one the damped kernel:
+    a fresh clone compiles two versions (~6 s each), not one per mix. With its wall absent,
+    the wall force is exactly 0 at every sample, damped or not."""
+    short = {"duration": 1.0e-5, "timestep": 1.0e-8, "output_interval": 1.0e-6}
+    mixes = [{}, {"wall": {"material": "steel316"}}, {"gravity": 9.81},
+             {"wall": {"material": "steel316"}, "gravity": 9.81,
+              "added_force": {"beads": [1], "force": 2.38}}]
+    for damped in (False, True):
+        for mix in mixes:
+            extra = {"dissipation": DAMPING} if damped else {}
+            traj = reference.simulate(make_model(chain=COLUMN, run=short, **mix, **extra))
+            if "wall" not in mix:
+                assert (traj.wall_force_N == 0.0).all()
+    assert len(reference._integrate.signatures) <= 2  # this process: undamped, damped
