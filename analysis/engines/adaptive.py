@@ -77,7 +77,9 @@ Cost (measured on the 2-core development machine, rtol 1e-12): the 33-body doubl
 over 2 ms in 0.8 s (3791 steps, 432 switches, 9.1e4 right-hand sides); under the 63 g striker
 over 2.5 ms in 1.5 s (8275 steps, 671 switches); every paper scene over its full run in under
 10 s. About 200 us per step, nearly all of it scipy's Python stepping around the compiled
-right-hand side.
+right-hand side. The dense output is evaluated by compiled code (``_Dense``: scipy's
+interpolant, the same bits), which its Python evaluator made ~20 % of the integration,
+most of it in the root searches' calls at one point each.
 """
 
 import math
@@ -215,13 +217,56 @@ def _root(f, lo, hi) -> float:
     return brentq(f, lo, hi, xtol=_ROOT_XTOL, rtol=_ROOT_RTOL)
 
 
+@njit(cache=True)
+def _dense_at(F, y_old, x):
+    """scipy's Dop853DenseOutput._call_impl at one point, x = (t - t_old) / h, operation for
+    operation (elementwise, so the same bits): the interpolant's rows F, last first, each
+    added then multiplied by x or 1 - x in turn, then y_old added."""
+    y = np.zeros(y_old.size)
+    for r in range(F.shape[0]):
+        f = F[F.shape[0] - 1 - r]
+        scale = x if r % 2 == 0 else 1.0 - x
+        for i in range(y.size):
+            y[i] = (y[i] + f[i]) * scale
+    for i in range(y.size):
+        y[i] += y_old[i]
+    return y
+
+
+@njit(cache=True)
+def _dense_points(F, y_old, t_old, h, ts):
+    """_dense_at at every time of ts, as scipy returns it: the states as columns (a
+    transposed view of one row per time)."""
+    out = np.empty((ts.size, y_old.size))
+    for j in range(ts.size):
+        out[j] = _dense_at(F, y_old, (ts[j] - t_old) / h)
+    return out.T
+
+
+class _Dense:
+    """A step's dense output (scipy's DOP853 interpolant, its coefficients F from
+    solver.dense_output()), evaluated in compiled code: the same polynomial and bits as
+    scipy's evaluator (``_dense_at``), without its Python overhead per call (~15 us, most
+    of a point's cost in the root searches)."""
+
+    def __init__(self, sol):
+        self.F, self.y_old, self.t_old, self.h = sol.F, sol.y_old, sol.t_old, sol.h
+
+    def __call__(self, t):
+        if np.ndim(t) == 0:
+            return _dense_at(self.F, self.y_old, (t - self.t_old) / self.h)
+        return _dense_points(self.F, self.y_old, self.t_old, self.h, np.asarray(t, dtype=float))
+
+
 @cache
 def _load_kernels() -> None:
     """Call every compiled function once, so numba loads (or compiles) them before the timed
     run: wall_clock_s then measures the integration alone."""
     y, closed, par = np.zeros(4), np.ones(2), np.ones((4, 2))
     _rhs(y, closed, par)
-    samples = np.zeros((3, 4)).T  # as the dense output returns them (a transposed view)
+    F = np.zeros((7, 4))
+    _dense_at(F, y, 0.5)
+    samples = _dense_points(F, y, 0.0, 1.0, np.linspace(0.0, 1.0, 3))  # a transposed view
     _suspects(samples, np.linspace(0.0, 1.0, 4), closed, par[0], 1.0, True, -1)
     _wall_turns(samples, 1.0)
     _switch(y, 0, closed, par[0], 1.0)
@@ -353,7 +398,7 @@ class _Run:
                 if solver.status == "failed":
                     raise EngineError(f"adaptive (DOP853): {solver.message} at t = {t_old:.9g} s")
                 h = solver.t - t_old
-                sol = solver.dense_output()
+                sol = _Dense(solver.dense_output())
                 ts = np.linspace(t_old, solver.t, SAMPLES_PER_STEP + 1)
                 ts[-1] = solver.t
                 Y = sol(ts)

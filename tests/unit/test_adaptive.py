@@ -173,3 +173,21 @@ def test_a_touch_between_two_samples_is_caught():
     y[0, 1], y[2, 1] = -2e-12, -1.0
     rows = adaptive._suspects(y, ts, open_, np.array([-1e-12, -1.0]), 1e-6, False, -1)
     np.testing.assert_array_equal(rows, [[0, 0, 0]])
+
+
+def test_the_compiled_dense_output_is_scipys_bit_for_bit():
+    """adaptive._Dense evaluates scipy's DOP853 interpolant in compiled code: on a real step
+    of an oscillator, at many points and at one, the same bits as scipy's own evaluator (its
+    operations are elementwise, in the same order), transposed the same way."""
+    from scipy.integrate import DOP853
+    solver = DOP853(lambda t, y: np.array([y[1], -y[0] * (1.0 + y[0] ** 2)]), 0.0,
+                    np.array([1.0, 0.3]), 10.0, rtol=1e-9, atol=1e-12)
+    for _ in range(5):
+        solver.step()
+    scipy_sol = solver.dense_output()
+    ours = adaptive._Dense(scipy_sol)
+    ts = np.linspace(scipy_sol.t_old, scipy_sol.t, 101)
+    assert ours(ts).tobytes() == scipy_sol(ts).tobytes()
+    assert ours(ts).flags.f_contiguous and ours(ts).shape == scipy_sol(ts).shape
+    for t in ts[::10]:
+        assert ours(float(t)).tobytes() == scipy_sol(t).tobytes()
