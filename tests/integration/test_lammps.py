@@ -225,8 +225,8 @@ def test_a_slim_run_writes_the_full_runs_numbers_of_its_series(tmp_path):
 @pytest.mark.lammps
 def test_a_slim_run_of_every_body_is_the_full_run(tmp_path):
     """Series.whole (the accuracy study's LAMMPS runs): every series written slim and read
-    with numpy is the full dumps' read with MDAnalysis, bit for bit (the same run, doubles at
-    %.17g in both), none NaN."""
+    without MDAnalysis is the full dumps' read with MDAnalysis, bit for bit (the same run,
+    doubles at %.17g in both), none NaN."""
     from analysis.engines.lammps import Series
     from analysis.runner import load_scene
     model = chain.build(load_scene(paths.scene_file("double_container_solitary"), duration=5e-4))

@@ -224,7 +224,7 @@ def _dump_frames(traj, model, series) -> tuple[str, str]:
 
 
 def test_a_slim_run_reads_back_its_series_exactly_and_nan_elsewhere(make_model, tmp_path):
-    """The slim dumps, read with numpy, give back the written numbers bit for bit (%.17g
+    """The slim dumps, read with pandas, give back the written numbers bit for bit (%.17g
     round-trips a double) and NaN for the series not written: Series.keep of the run."""
     model, traj, series = _soft_run(make_model)
     atoms, contacts = _dump_frames(traj, model, series)
