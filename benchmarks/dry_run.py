@@ -25,8 +25,9 @@ SLURM_TOOLS = {"scontrol", "sacct", "squeue", "sinfo", "sbatch", "srun", "scance
 FLOOR = 'rule all:\n    input: "a"\n\nrule a:\n    output: "a"\n    shell: "touch a"\n'
 
 
-def path_without_slurm(scratch: Path) -> str:
-    """A PATH with the interpreter's folder and links to every program of PATH but SLURM's."""
+def path_without_slurm(scratch: Path, interpreter: bool = True) -> str:
+    """A PATH of links (in scratch/bin) to every program of PATH but SLURM's, after this
+    interpreter's folder unless not interpreter (a fresh clone builds its own)."""
     links = scratch / "bin"
     links.mkdir()
     for folder in os.environ["PATH"].split(os.pathsep):
@@ -34,7 +35,8 @@ def path_without_slurm(scratch: Path) -> str:
             target = links / program.name
             if program.name not in SLURM_TOOLS and not target.exists():
                 target.symlink_to(program)
-    return os.pathsep.join([str(Path(sys.executable).parent), str(links)])
+    first = [str(Path(sys.executable).parent)] if interpreter else []
+    return os.pathsep.join([*first, str(links)])
 
 
 def dry_run(folder: Path, path: str) -> float:
