@@ -60,7 +60,7 @@ def _forces(z, v, contact_length, k, k_wall, bottom_radius, gamma, gamma_wall, g
 
     contact_length[c] = radius[c] + radius[c+1]: delta_c = contact_length[c] - (z[c] - z[c+1]),
     d(delta_c)/dt = v[c+1] - v[c]. Without a wall k_wall and gamma_wall are 0, whose force is
-    exactly 0 (+0, or -0 with damping). gamma is None without damping: numba compiles one
+    exactly +0, damped or not. gamma is None without damping: numba compiles one
     version for each case, the damping terms left out of the other (a runtime flag cost a
     third of the step, measured: 48 -> 65 ns on the 33-body chain), so a fresh clone compiles
     two versions, whatever the scenes' effects."""
