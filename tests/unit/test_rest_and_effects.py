@@ -112,8 +112,8 @@ def test_damping_term_is_the_lammps_viscoelastic_law(make_model):
 def test_every_mix_of_effects_runs_on_one_of_two_compiled_kernels(make_model):
     """An absent wall (stiffness 0) or absent body forces (0) change no force, so every mix of
     wall, gravity and magnet takes the undamped kernel and every damped one the damped kernel:
-    a fresh clone compiles two versions (~6 s each), not one per mix. With its wall absent,
-    the wall force is exactly 0 at every sample, damped or not."""
+    a fresh clone compiles two versions (~5 s each), not one per mix. With its wall absent,
+    the wall force is exactly +0 at every sample, damped or not."""
     short = {"duration": 1.0e-5, "timestep": 1.0e-8, "output_interval": 1.0e-6}
     mixes = [{}, {"wall": {"material": "steel316"}}, {"gravity": 9.81},
              {"wall": {"material": "steel316"}, "gravity": 9.81,
@@ -122,6 +122,6 @@ def test_every_mix_of_effects_runs_on_one_of_two_compiled_kernels(make_model):
         for mix in mixes:
             extra = {"dissipation": DAMPING} if damped else {}
             traj = reference.simulate(make_model(chain=COLUMN, run=short, **mix, **extra))
-            if "wall" not in mix:
-                assert (traj.wall_force_N == 0.0).all()
+            if "wall" not in mix:  # +0 exactly, as the kernel without a wall had it
+                assert (traj.wall_force_N == 0.0).all() and not np.signbit(traj.wall_force_N).any()
     assert len(reference._integrate.signatures) <= 2  # this process: undamped, damped
