@@ -75,6 +75,11 @@ def main() -> None:
     parser.add_argument("commits", nargs="*", default=["HEAD"])
     parser.add_argument("--keep", type=Path, help="keep each run's clone and logs in DIR/<n>")
     args = parser.parse_args()
+    for commit in args.commits:  # all checked before the first run's minutes
+        if subprocess.run(["git", "rev-parse", "--verify", "--quiet", f"{commit}^{{commit}}"],
+                          cwd=REPO, capture_output=True).returncode != 0:
+            sys.exit(f"error: {commit}: not a commit of {REPO}; fix: give a commit, branch or "
+                     "tag of this repository")
     print("| commit | `.venv/` | `make reproduce` | all | pipeline span | LAMMPS step |")
     print("|---|---:|---:|---:|---:|---:|", flush=True)
     for n, commit in enumerate(args.commits, start=1):
