@@ -124,8 +124,9 @@ def _reference_worker() -> None:
             scene, integrator, compiled_ok = pickle.load(sys.stdin.buffer)
         except EOFError:
             return
-        # numba's cache, loaded once per process: not the run's set-up
-        reference.load_kernel()
+        # numba's cache, loaded once per process (the scene's version: undamped or damped),
+        # not in the run's set-up
+        reference.load_kernel(scene.dissipation is not None)
         if reference.compiled_here() and not compiled_ok:
             print(json.dumps({"compiled": True, "last": True}), flush=True)
             return

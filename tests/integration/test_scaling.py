@@ -84,3 +84,20 @@ def test_a_worker_that_compiled_the_kernel_does_not_measure(tmp_path, monkeypatc
     # holding the compiler is 50-80 MB above (52 MB here; 238 MB against 161 MB in a pipeline)
     assert abs(after_compiling.base_rss - from_cache.base_rss) < 20e6
     assert after_compiling.steps == from_cache.steps == 1000
+
+
+@pytest.mark.slow
+def test_a_damped_scene_is_measured_on_its_own_kernel_version_loaded_before_the_clock(
+        tmp_path, monkeypatch):
+    """The worker loads the scene's version of the kernel (damped here) before the timed
+    set-up, and hands the run on if it had to compile it: the set-up is building the model
+    and allocating, not numba's compile (~4 s here, which it was when the worker loaded the
+    undamped version whatever the scene)."""
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))  # the workers' cache: empty
+    from analysis.runner import load_scene
+    damped = load_scene(paths.scene_file("single_container_solitary_damped"), duration=1e-4)
+    with scaling.ReferenceWorker() as worker:
+        cost = worker.measure(damped)
+    # 0.5 s: a 12-body model's set-up takes ~1 ms; loading the kernel from the cache ~0.3 s,
+    # compiling it ~4 s
+    assert cost.setup_s < 0.5 and cost.steps == 2000
